@@ -1,0 +1,93 @@
+cmake_minimum_required(VERSION 3.20)
+project(shearagg VERSION 0.1.0 LANGUAGES C CXX)   # C: FindHDF5 needs it
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(SHEARAGG_WERROR "Treat warnings as errors" OFF)
+option(SHEARAGG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SHEARAGG_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
+if(SHEARAGG_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Common compile settings for every target of the project.
+add_library(shearagg_options INTERFACE)
+target_compile_options(shearagg_options INTERFACE -Wall -Wextra -Wpedantic)
+if(SHEARAGG_WERROR)
+  target_compile_options(shearagg_options INTERFACE -Werror)
+endif()
+if(SHEARAGG_SANITIZE)
+  target_compile_options(shearagg_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(shearagg_options INTERFACE -fsanitize=address,undefined)
+endif()
+# Eigen: no OpenMP threads inside (2-core machine, processes run in parallel instead).
+target_compile_definitions(shearagg_options INTERFACE EIGEN_DONT_PARALLELIZE)
+
+# shearagg_add_module(NAME SOURCES ... DEPS ...): one static library per section of MODEL.md.
+function(shearagg_add_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(shearagg_${name} STATIC ${M_SOURCES})
+  target_include_directories(shearagg_${name} PUBLIC ${PROJECT_SOURCE_DIR}/lib)
+  target_link_libraries(shearagg_${name} PUBLIC shearagg_options Eigen3::Eigen ${M_DEPS})
+endfunction()
+
+# shearagg_add_test(NAME SOURCES ... DEPS ...): a GoogleTest program registered with CTest.
+include(GoogleTest)
+function(shearagg_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE shearagg_options ${T_DEPS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE
+    SHEARAGG_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
+    SHEARAGG_TOOL_DIR="${PROJECT_BINARY_DIR}/tools"
+    SHEARAGG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+endfunction()
+
+# shearagg_add_tool(NAME SOURCES ... DEPS ...): one executable in tools/.
+function(shearagg_add_tool name)
+  cmake_parse_arguments(X "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${X_SOURCES})
+  target_link_libraries(${name} PRIVATE shearagg_options ${X_DEPS} CLI11::CLI11)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tools)
+  install(TARGETS ${name} RUNTIME DESTINATION bin)
+endfunction()
+
+# shearagg_add_bench(NAME SOURCES ... DEPS ...): a Google Benchmark program (not a test).
+function(shearagg_add_bench name)
+  cmake_parse_arguments(B "" "" "SOURCES;DEPS" ${ARGN})
+  if(SHEARAGG_BENCH)
+    add_executable(${name} ${B_SOURCES})
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+    target_link_libraries(${name} PRIVATE shearagg_options ${B_DEPS} benchmark::benchmark)
+  endif()
+endfunction()
+
+enable_testing()
+
+# Each module, tool group and test group owns its CMakeLists.txt; add the ones present.
+foreach(part IN ITEMS lib tools tests)
+  file(GLOB subdirs LIST_DIRECTORIES true ${PROJECT_SOURCE_DIR}/${part}/*)
+  list(SORT subdirs)
+  foreach(d IN LISTS subdirs)
+    if(IS_DIRECTORY ${d} AND EXISTS ${d}/CMakeLists.txt)
+      add_subdirectory(${d})
+    endif()
+  endforeach()
+endforeach()

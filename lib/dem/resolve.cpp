@@ -1,0 +1,23 @@
+#include "dem/resolve.hpp"
+
+#include "core/error.hpp"
+#include "dem/ballistic.hpp"
+#include "mc/monte_carlo.hpp"
+
+namespace shearagg::dem {
+
+EncounterResult resolve_encounter(const Population& pop, const Event& ev, const RunConfig& cfg,
+                                  const ResolveOptions& opt) {
+  if (ev.snapshot_digest != mc::population_digest(pop))
+    fail(ErrorKind::Mismatch, "the event was not drawn from this snapshot (digest differs)");
+  if (ev.config_digest != cfg.digest)
+    fail(ErrorKind::Mismatch, "the event was drawn with another configuration (digest differs)");
+  const std::string model = opt.model.empty() ? cfg.dem.model : opt.model;
+  EncounterSystem sys = place_pair(pop, ev, cfg);
+  if (model == "ballistic") return resolve_ballistic(std::move(sys), ev, cfg);
+  if (model == "merge") return resolve_merge(std::move(sys), ev, cfg);
+  if (model == "stokesian") fail(ErrorKind::Usage, "model 'stokesian' is not available yet (use --model ballistic)");
+  fail(ErrorKind::Usage, "unknown model '" + model + "'");
+}
+
+}  // namespace shearagg::dem

@@ -1,0 +1,60 @@
+// The event (JSON, written by mc-schedule) and the encounter result (HDF5, written
+// by dem-encounter). docs/formats.md describes both. Internal units in memory.
+#pragma once
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/units.hpp"
+#include "population/aggregate.hpp"
+
+namespace shearagg {
+
+struct Event {
+  std::int64_t event_index = 0;
+  double waiting_time = 0;    // dt of E4 (internal time)
+  double time_after = 0;      // population time after the event
+  double f_tot = 0;           // E3 (internal frequency)
+  std::int64_t id_i = -1;     // the pair: i is put at the origin (E7)
+  std::int64_t id_j = -1;
+  int size_i = 0, size_j = 0; // primary particles of each
+  double radius_i = 0, radius_j = 0;  // outer radii E1 (internal)
+  double eps = 0;             // cross-section factor
+  Vec3 offset = Vec3::Zero(); // (x0, y0, z0) of j's centre of mass relative to i's (E7, internal)
+  std::uint64_t seed = 0;
+  std::string rng;            // generator name and derivation
+  std::string kernel;         // "encounter" or a verification kernel
+  std::string config_digest;
+  std::string snapshot_digest;  // ties the event to the snapshot it was drawn from
+  Units units;
+};
+
+nlohmann::json event_to_json(const Event& e);
+Event event_from_json(const nlohmann::json& j, const std::string& source);
+Event read_event(const std::string& path);
+void write_event(const std::string& path, const Event& e);
+
+struct EncounterResult {
+  std::int64_t event_index = 0;
+  std::int64_t input_i = -1, input_j = -1;  // ids of the two aggregates of the event
+  std::vector<Aggregate> aggregates;        // what the encounter returns; id = -1 for new ones
+  std::string outcome;                      // "aggregation" | "miss" | "exchange" | "split"
+  double simulated_time = 0;                // DEM time (internal); not population time
+  std::int64_t n_steps = 0;
+  std::string model, integrator, population;
+  std::string snapshot_digest;
+  nlohmann::json diagnostics = nlohmann::json::object();
+  Units units;
+  double viscosity = 0;
+};
+
+EncounterResult read_encounter(const std::string& path);
+void write_encounter(const std::string& path, const EncounterResult& r);
+
+// Outcome from the members of the returned aggregates (MODEL.md section 5).
+// `members_i`, `members_j`: sizes of the inputs; the returned aggregates must list
+// particles with their origin (0 = from i, 1 = from j) in `origin`.
+std::string classify_outcome(const std::vector<std::vector<int>>& origin_per_aggregate, int n_i, int n_j);
+
+}  // namespace shearagg

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# shearagg developer driver. Every command does its own set-up first (Debian
+# packages via tools/setup-debian.sh, then a CMake build), so each works on a fresh
+# Debian 12 machine:
+#   tools/dev.sh run [CONFIG]  build, then run the Snakemake workflow (default config/quick.yaml)
+#   tools/dev.sh test          build Release (-Werror) and run every test; then the same
+#                              tests under AddressSanitizer + UBSan (Debug build)
+#   tools/dev.sh build         Release build only (build/)
+#   tools/dev.sh bench         build and run the benchmarks (figures: docs/performance.md)
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+JOBS="${JOBS:-$(nproc 2>/dev/null || echo 2)}"
+# The python3 first on PATH may lack h5py/numpy; the project uses Debian's.
+export SHEARAGG_PYTHON="${SHEARAGG_PYTHON:-/usr/bin/python3}"
+
+setup() { bash "$ROOT/tools/setup-debian.sh"; }
+
+build() {  # build DIR TYPE [extra cmake args]
+  local dir="$1" type="$2"; shift 2
+  cmake -S "$ROOT" -B "$ROOT/$dir" -DCMAKE_BUILD_TYPE="$type" "$@" >"$ROOT/$dir.configure.log" 2>&1 ||
+    { cat "$ROOT/$dir.configure.log"; exit 1; }
+  cmake --build "$ROOT/$dir" -j "$JOBS"
+}
+
+cmd="${1:-}"; shift || true
+case "$cmd" in
+  build)
+    setup; build build Release -DSHEARAGG_WERROR=ON ;;
+  test)
+    setup
+    build build Release -DSHEARAGG_WERROR=ON
+    echo "== tests (Release, -Werror) =="
+    (cd build && ctest --output-on-failure -j "$JOBS" --timeout 600)
+    echo "== tests under AddressSanitizer + UndefinedBehaviorSanitizer (Debug) =="
+    build build-asan Debug -DSHEARAGG_SANITIZE=ON -DSHEARAGG_BENCH=OFF
+    (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+       ctest --output-on-failure -j "$JOBS" --timeout 900 -LE "no_sanitizer")
+    ;;
+  run)
+    setup; build build Release
+    config="${1:-config/quick.yaml}"
+    exec snakemake --snakefile workflow/Snakefile --configfile "$config" --cores "$JOBS" \
+      --config "bin_dir=$ROOT/build/tools" python="$SHEARAGG_PYTHON" ;;
+  bench)
+    setup; build build Release
+    for b in build/bench/*; do [ -x "$b" ] && "$b"; done ;;
+  *)
+    sed -n '2,10p' "$0"; exit 2 ;;
+esac

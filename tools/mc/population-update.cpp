@@ -1,0 +1,69 @@
+// population-update: create the initial population, or apply an encounter result.
+#include <fstream>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/config.hpp"
+#include "mc/monte_carlo.hpp"
+#include "population/snapshot_io.hpp"
+#include "tool_main.hpp"
+
+namespace {
+
+std::string history_csv(const shearagg::Population& p) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "event_index,time_s,n_aggregates,delta_v_m3,mean_size,d32_m,monomer_fraction,dimer_fraction,n_doublings,outcome\n";
+  for (const auto& r : p.history)
+    s << r.event_index << ',' << r.time * p.units.time << ',' << r.n_aggregates << ','
+      << r.delta_v * p.units.volume() << ',' << r.mean_size << ',' << r.d32 * p.units.length << ','
+      << r.monomer_fraction << ',' << r.dimer_fraction << ',' << r.n_doublings << ',' << r.outcome << '\n';
+  return s.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace shearagg;
+  CLI::App app{
+      "population-update: create the initial population (--init) or apply one encounter result.\n"
+      "--init: N0 monomers, DeltaV = N0 (4/3) pi a^3 / phi (MODEL.md section 2).\n"
+      "Update: replaces the event's pair by the aggregates the encounter returns, advances time by the\n"
+      "waiting time, doubles DeltaV and clones every aggregate when N_a < doubling_threshold * N0, and\n"
+      "appends a history row. Refuses an encounter result that does not match the event and snapshot."};
+  add_standard_flags(app);
+  std::string config, snapshot, event, encounter, out, csv;
+  bool init = false;
+  app.add_flag("--init", init, "create the initial population from the config");
+  app.add_option("--config", config, "run configuration (JSON)")->required();
+  app.add_option("--snapshot", snapshot, "current population snapshot (HDF5)");
+  app.add_option("--event", event, "event (JSON, from mc-schedule)");
+  app.add_option("--encounter", encounter, "encounter result (HDF5, from dem-encounter)");
+  app.add_option("--out", out, "next population snapshot to write (HDF5)")->required();
+  app.add_option("--history-csv", csv, "also write the whole history table as CSV (SI units)");
+  return run_tool(app, "population-update", argc, argv, [&] {
+    const RunConfig cfg = load_config(config);
+    Population pop;
+    if (init) {
+      if (!snapshot.empty() || !event.empty() || !encounter.empty())
+        fail(ErrorKind::Usage, "--init takes no --snapshot, --event or --encounter");
+      pop = mc::initial_population(cfg);
+    } else {
+      if (snapshot.empty() || event.empty() || encounter.empty())
+        fail(ErrorKind::Usage, "an update needs --snapshot, --event and --encounter (or use --init)");
+      pop = read_population(snapshot);
+      if (pop.config_digest != cfg.digest)
+        fail(ErrorKind::Mismatch, snapshot + ": the snapshot was made with another configuration than " + config);
+      const Event ev = read_event(event);
+      const EncounterResult res = read_encounter(encounter);
+      try {
+        mc::apply_encounter(pop, ev, res, cfg);
+      } catch (const Error& e) {
+        if (e.kind() != ErrorKind::Mismatch) throw;
+        fail(ErrorKind::Mismatch, encounter + " does not match " + event + " and " + snapshot + ": " + e.what());
+      }
+    }
+    write_population(out, pop);
+    if (!csv.empty()) write_text_atomically(csv, history_csv(pop));
+  });
+}

@@ -1,0 +1,46 @@
+// The one error format of every shearagg tool (GDAL/samtools style): a thin main
+// parses its arguments with CLI11, calls the library, and this wrapper maps
+// failures to "tool: message" on stderr and the exit codes of docs/tools.md:
+//   0 success, 2 usage, 3 bad input file, 4 bad config, 5 numerical failure,
+//   6 inputs that do not belong together, 7 cannot write output, 10 internal error.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <iostream>
+#include <string>
+
+#include "core/error.hpp"
+#include "core/version.hpp"
+
+namespace shearagg {
+
+inline void add_standard_flags(CLI::App& app) {
+  app.set_version_flag("--version", std::string("shearagg ") + kVersion + " (" + kFormatVersionNote + ")");
+}
+
+inline int run_tool(CLI::App& app, const std::string& name, int argc, char** argv, const std::function<void()>& body) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << name << ": " << e.what() << " (see " << name << " --help)\n";
+    return static_cast<int>(ErrorKind::Usage);
+  }
+  try {
+    body();
+    return 0;
+  } catch (const Error& e) {
+    std::cerr << name << ": " << e.what() << "\n";
+    return e.exit_code();
+  } catch (const std::exception& e) {
+    std::cerr << name << ": internal error: " << e.what() << "\n";
+    return static_cast<int>(ErrorKind::Internal);
+  }
+}
+
+}  // namespace shearagg
