@@ -1,0 +1,99 @@
+#include "morphology/input.hpp"
+
+#include <cstring>
+#include <fstream>
+
+#include "core/error.hpp"
+
+#ifdef SHEARAGG_MORPHOLOGY_HAVE_POPULATION_IO
+#include "io/h5.hpp"
+#include "population/encounter.hpp"
+#include "population/snapshot_io.hpp"
+#endif
+
+namespace shearagg::morphology {
+
+bool snapshot_input_available() {
+#ifdef SHEARAGG_MORPHOLOGY_HAVE_POPULATION_IO
+  return true;
+#else
+  return false;
+#endif
+}
+
+bool is_hdf5_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(ErrorKind::Input, path + ": cannot open file");
+  char sig[8] = {};
+  in.read(sig, 8);
+  return in.gcount() == 8 && std::memcmp(sig, "\x89HDF\r\n\x1a\n", 8) == 0;
+}
+
+LoadedInput load_aggregates(const std::string& path, const LoadOptions& opt) {
+  InputFormat fmt = opt.format;
+  LoadedInput out;
+  out.source.path = path;
+  out.source.geometry = opt.text.geometry;
+  if (fmt == InputFormat::Auto) {
+    if (!is_hdf5_file(path)) {
+      fmt = InputFormat::Text;
+    } else {
+#ifdef SHEARAGG_MORPHOLOGY_HAVE_POPULATION_IO
+      const h5::Group root = h5::open_file(path);
+      const std::string f = root.has_attr("format") ? root.attr_string("format") : "";
+      if (f == "shearagg-population")
+        fmt = InputFormat::Snapshot;
+      else if (f == "shearagg-encounter")
+        fmt = InputFormat::Encounter;
+      else
+        fail(ErrorKind::Input, path + ": HDF5 file is neither a population snapshot nor an encounter result "
+                                      "(root attribute 'format' = '" + f + "')");
+#else
+      fmt = InputFormat::Snapshot;  // reported as unavailable below
+#endif
+    }
+  }
+  if (fmt != InputFormat::Text) {
+#ifdef SHEARAGG_MORPHOLOGY_HAVE_POPULATION_IO
+    if (opt.text.units || opt.text.radius_m)
+      fail(ErrorKind::Usage, path + ": --units and --radius apply to text input only (HDF5 files store their units)");
+    out.source.bonds = "stored";
+    out.source.realization = "default";
+    if (fmt == InputFormat::Snapshot) {
+      Population pop = read_population(path);
+      out.source.kind = "snapshot";
+      out.source.population = pop.population_label;
+      out.source.realization = std::to_string(pop.seed);
+      out.source.event = pop.next_event;
+      out.source.time = pop.time;
+      out.source.time_s = pop.time * pop.units.time;
+      out.source.radius_m = pop.units.length;
+      out.aggregates = std::move(pop.aggregates);
+    } else {
+      EncounterResult r = read_encounter(path);
+      out.source.kind = "encounter";
+      out.source.population = r.population;
+      out.source.event = r.event_index + 1;  // events completed once this encounter is applied
+      out.source.radius_m = r.units.length;
+      out.aggregates = std::move(r.aggregates);
+    }
+#else
+    fail(ErrorKind::Input, path + ": HDF5 snapshot/encounter input is not available in this build "
+                                  "(shearagg_population pending); use the text aggregate list");
+#endif
+  } else {
+    TextImport t = read_aggregate_text(path, opt.text);
+    out.source.kind = "text";
+    out.source.realization = "default";
+    out.source.radius_m = t.radius_m;
+    out.source.bonds = t.bonds_from_file ? "file" : "distance";
+    out.aggregates = std::move(t.aggregates);
+  }
+  if (opt.realization) out.source.realization = *opt.realization;
+  if (opt.event) out.source.event = *opt.event;
+  check_label("realization label", out.source.realization);
+  check_label("population label", out.source.population);
+  return out;
+}
+
+}  // namespace shearagg::morphology
