@@ -1,0 +1,97 @@
+// Far-field pair mobility (Durlofsky, Brady & Bossis 1987, appendix) and the two-body
+// far-field resistance used to build the near-field correction. MODEL.md section 3.
+#include "hydro/far_field.hpp"
+
+#include <cmath>
+
+namespace shearagg::hydro {
+
+BlockScalars mobility_pair_scalars(double r, double a, double mu) {
+  const double p = r / a, p2 = p * p, p3 = p2 * p, p4 = p3 * p, p5 = p4 * p;
+  const double k1 = 1.0 / (6 * M_PI * mu * a), k2 = k1 / a, k3 = k2 / a;
+  BlockScalars c;
+  c.xa = k1 * (1.5 / p - 1.0 / p3);
+  c.ya = k1 * (0.75 / p + 0.5 / p3);
+  c.yb = k2 * (-0.75 / p2);
+  c.xc = k3 * (0.75 / p3);
+  c.yc = k3 * (-0.375 / p3);
+  c.xg = k2 * (2.25 / p2 - 3.6 / p4);
+  c.yg = k2 * (1.2 / p4);
+  c.yh = k3 * (-1.125 / p3);
+  c.xm = k3 * (-4.5 / p3 + 10.8 / p5);
+  c.ym = k3 * (2.25 / p3 - 7.2 / p5);
+  c.zm = k3 * (1.8 / p5);
+  return c;
+}
+
+BlockScalars mobility_self_scalars(double a, double mu) {
+  BlockScalars c;
+  c.xa = c.ya = 1.0 / (6 * M_PI * mu * a);
+  c.xc = c.yc = 1.0 / (8 * M_PI * mu * a * a * a);
+  c.xm = c.ym = c.zm = 3.0 / (20 * M_PI * mu * a * a * a);  // (9/10) / (6 pi mu a^3)
+  return c;
+}
+
+BlockScalars resistance_block_scalars(const PairScalars& s, int w, double a, double mu) {
+  const double nA = 6 * M_PI * mu * a, nB = 4 * M_PI * mu * a * a, nC = 8 * M_PI * mu * a * a * a;
+  const double nM = (20.0 / 3.0) * M_PI * mu * a * a * a;
+  BlockScalars c;
+  c.xa = nA * s(Family::XA, w);
+  c.ya = nA * s(Family::YA, w);
+  c.yb = nB * s(Family::YB, w);
+  c.xc = nC * s(Family::XC, w);
+  c.yc = nC * s(Family::YC, w);
+  c.xg = nB * s(Family::XG, w);
+  c.yg = nB * s(Family::YG, w);
+  c.yh = nC * s(Family::YH, w);
+  c.xm = nM * s(Family::XM, w);
+  c.ym = nM * s(Family::YM, w);
+  c.zm = nM * s(Family::ZM, w);
+  return c;
+}
+
+PairScalars extract_pair_scalars(const Eigen::Matrix<double, 22, 22>& R, double mu) {
+  const double nA = 6 * M_PI * mu, nB = 4 * M_PI * mu, nC = 8 * M_PI * mu, nM = (20.0 / 3.0) * M_PI * mu;
+  Eigen::Matrix3d Dg = Eigen::Vector3d(2.0 / 3, -1.0 / 3, -1.0 / 3).asDiagonal();  // G . e_x, d = e_x
+  Eigen::Matrix3d Dm = Eigen::Vector3d(1.0, -0.5, -0.5).asDiagonal();             // eigentensor of d0
+  Eigen::Matrix3d Exy = Eigen::Matrix3d::Zero(), Eyz = Eigen::Matrix3d::Zero();
+  Exy(0, 1) = Exy(1, 0) = 1;
+  Eyz(1, 2) = Eyz(2, 1) = 1;
+  const Vec5 vg = to_basis(Dg), vm = to_basis(Dm), w = to_basis(Exy), z = to_basis(Eyz);
+  PairScalars out;
+  for (int which = 0; which < 2; ++which) {
+    const Block11 K = R.block<11, 11>(0, 11 * which);
+    out(Family::XA, which) = K(0, 0) / nA;
+    out(Family::YA, which) = K(1, 1) / nA;
+    out(Family::YB, which) = K(4, 2) / nB;  // B_yz = yb eps_yzx
+    out(Family::XC, which) = K(3, 3) / nC;
+    out(Family::YC, which) = K(4, 4) / nC;
+    const Vec5 g0 = K.block<5, 1>(6, 0), g1 = K.block<5, 1>(6, 1), h2 = K.block<5, 1>(6, 5);
+    out(Family::XG, which) = g0.dot(vg) / vg.squaredNorm() / nB;
+    out(Family::YG, which) = g1.dot(w) / w.squaredNorm() / nB;
+    out(Family::YH, which) = h2.dot(w) / w.squaredNorm() / nC;
+    const Eigen::Matrix<double, 5, 5> M = K.block<5, 5>(6, 6);
+    out(Family::XM, which) = vm.dot(M * vm) / vm.squaredNorm() / nM;
+    out(Family::YM, which) = w.dot(M * w) / w.squaredNorm() / nM;
+    out(Family::ZM, which) = z.dot(M * z) / z.squaredNorm() / nM;
+  }
+  return out;
+}
+
+PairScalars two_body_far_field_resistance(double s) {
+  const double a = 1.0, mu = 1.0;
+  const Eigen::Vector3d d(1, 0, 0);
+  Eigen::Matrix<double, 22, 22> M = Eigen::Matrix<double, 22, 22>::Zero();
+  const Block11 self = pair_block(mobility_self_scalars(a, mu), d, true);
+  const BlockScalars cs = mobility_pair_scalars(s * a, a, mu);
+  M.block<11, 11>(0, 0) = self;
+  M.block<11, 11>(11, 11) = self;
+  M.block<11, 11>(0, 11) = pair_block(cs, d, false);     // response at 1, source 2: d = 1 -> 2
+  M.block<11, 11>(11, 0) = pair_block(cs, -d, false);    // response at 2, source 1
+  const Eigen::Matrix<double, 22, 22> R = M.llt().solve(Eigen::Matrix<double, 22, 22>::Identity());
+  return extract_pair_scalars(R, mu);
+}
+
+PairScalars lubrication_scalars(double s) { return exact_resistance(s) - two_body_far_field_resistance(s); }
+
+}  // namespace shearagg::hydro

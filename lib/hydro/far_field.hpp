@@ -1,0 +1,38 @@
+// Far-field (FTS, Rotne-Prager level with Faxen terms) pair mobility of Durlofsky,
+// Brady & Bossis, J. Fluid Mech. 180 (1987) appendix, and the near-field correction
+// (exact two-sphere resistance minus its two-body far-field part). MODEL.md section 3.
+//
+// Mobility convention: (U - u_inf, Omega - Omega_inf, -E_inf) = M . (F, T, S) with F,
+// T, S the force, torque and stresslet exerted by the particles ON THE FLUID
+// (S = minus the particle stresslet of the bulk stress). The pair scalars are those of
+// MODEL.md section 3 with d from the responding particle to the source particle.
+#pragma once
+#include "hydro/resistance_functions.hpp"
+#include "hydro/tensors.hpp"
+
+namespace shearagg::hydro {
+
+// Dimensional mobility scalars of a cross block (alpha != beta) at centre distance r.
+BlockScalars mobility_pair_scalars(double r, double radius, double viscosity);
+// Single-particle (self) mobility scalars.
+BlockScalars mobility_self_scalars(double radius, double viscosity);
+
+// Resistance scalars (Kim & Karrila normalisation) -> dimensional block scalars:
+// which = 0 (self, "11" functions) or 1 (cross, "12" functions).
+BlockScalars resistance_block_scalars(const PairScalars& s, int which, double radius, double viscosity);
+
+// Two-body far-field resistance: the inverse of the 22 x 22 grand mobility of an
+// isolated pair at s = r/a, expressed as the 22 resistance scalars (KK normalisation).
+// This is exactly the two-body part of the inverted N-body far-field mobility, so
+// exact - this is what is added in the near field (nothing counted twice).
+PairScalars two_body_far_field_resistance(double s);
+
+// Near-field ("lubrication", d-form) scalars exact(s) - two_body_far_field(s), KK
+// normalisation, without cut-off or taper.
+PairScalars lubrication_scalars(double s);
+
+// Extract the 22 resistance scalars (KK normalisation, radius 1, viscosity mu) from a
+// 22 x 22 grand resistance of a pair along +x in the per-particle [F, T, S] layout.
+PairScalars extract_pair_scalars(const Eigen::Matrix<double, 22, 22>& R, double viscosity);
+
+}  // namespace shearagg::hydro

@@ -1,0 +1,37 @@
+// Parameters of the Stokesian dynamics module (MODEL.md section 3). Internal units
+// (lib/core/units.hpp): length a, time 1/gammadot, force 6 pi mu a^2 gammadot, so that
+// by default radius = 1 and viscosity = 1/(6 pi).
+#pragma once
+#include <cmath>
+
+namespace shearagg::hydro {
+
+struct HydroParams {
+  // Particle radius a (internal length unit). Default 1.
+  double radius = 1.0;
+  // Fluid viscosity mu (internal units). Default 1/(6 pi), i.e. 6 pi mu a = 1.
+  double viscosity = 1.0 / (6.0 * M_PI);
+  // Lubrication cut-off gap delta, in units of a (MODEL.md section 3: 0.1 nm / 500 nm).
+  // A pair with gap h < delta (including contacts, h < 0) uses the near-field
+  // correction evaluated at h = delta.
+  double lubrication_cutoff = 2e-4;
+  // Gap (units of a) up to which the full near-field correction is applied [choice]:
+  // up to s = r/a = 4 a pair gets exactly its two-sphere resistance.
+  double lubrication_full_gap = 2.0;
+  // Lubrication range: gap (units of a) beyond which the near-field correction is
+  // dropped [choice]. Between lubrication_full_gap and this gap the correction is
+  // multiplied by a C2 taper 1 - (10 x^3 - 15 x^4 + 6 x^5), so it goes continuously
+  // (with two continuous derivatives) to zero. At gap 3a (s = 5) every near-field
+  // scalar is below 6.7e-4 in Kim & Karrila units (isolated sphere: 1), docs/hydro.md.
+  double lubrication_range = 3.0;
+  // Smallest admissible gap (units of a): set_positions throws Error(Numerical) for
+  // pairs closer than this (JKR contacts overlap by at most ~0.004 a).
+  double min_gap = -0.05;
+  // Reuse [choice]: the far-field part (inverted grand mobility) is rebuilt only when
+  // some pair separation vector r_ij has changed, since the last rebuild, by more than
+  // refresh_fraction * |r_ij|. 0 = rebuild at every set_positions (exact SD).
+  // Lubrication is always current.
+  double refresh_fraction = 0.0;
+};
+
+}  // namespace shearagg::hydro

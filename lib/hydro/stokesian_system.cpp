@@ -1,0 +1,336 @@
+// Grand resistance assembly and solvers (MODEL.md section 3, E8; section 5, E18).
+//
+// Far field: the 11N x 11N grand mobility (Durlofsky, Brady & Bossis 1987) is stored in
+// the order [S (5N); FT (6N)] and Cholesky-factorised, M' = L L^T. With L =
+// [[L_e, 0], [X, L_s]], L_s L_s^T is the Schur complement M_uu - M_ue M_ee^-1 M_eu, whose
+// inverse is the far-field R_FU (the FT block of M^-1): R_FU^inf = L_s^-T L_s^-1. All
+// other far-field products (R_FE : E, stresslets) are O(N^2) triangular solves with L.
+// Near field: pairwise blocks of (exact two-sphere resistance - two-body far field),
+// lubrication_scalars() in far_field.cpp, evaluated at h = max(h, delta) and tapered to
+// zero between lubrication_full_gap and lubrication_range (HydroParams).
+#include "hydro/stokesian_system.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "core/error.hpp"
+#include "hydro/far_field.hpp"
+
+namespace shearagg::hydro {
+
+namespace {
+inline Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& r) {
+  Eigen::Matrix3d m;
+  m << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
+  return m;  // m w = r x w
+}
+// C2 taper: 1 at x <= 0, 0 at x >= 1.
+inline double taper(double x) {
+  if (x <= 0) return 1.0;
+  if (x >= 1) return 0.0;
+  return 1.0 - x * x * x * (10 - 15 * x + 6 * x * x);
+}
+}  // namespace
+
+StokesianSystem::StokesianSystem(HydroParams params) : p_(params) {
+  if (!(p_.radius > 0) || !(p_.viscosity > 0) || !(p_.lubrication_cutoff > 0) ||
+      !(p_.lubrication_full_gap >= p_.lubrication_cutoff) || !(p_.lubrication_range > p_.lubrication_full_gap) ||
+      !(p_.refresh_fraction >= 0) || !(p_.min_gap < p_.lubrication_cutoff))
+    fail(ErrorKind::Config,
+         "hydro: invalid HydroParams (need radius, viscosity, lubrication_cutoff > 0, cutoff <= full_gap < "
+         "range, refresh_fraction >= 0, min_gap < cutoff)");
+}
+
+void StokesianSystem::validate(const std::vector<Eigen::Vector3d>& x) const {
+  if (x.empty()) fail(ErrorKind::Input, "hydro: empty particle set");
+  for (size_t i = 0; i < x.size(); ++i)
+    if (!x[i].allFinite()) fail(ErrorKind::Numerical, "hydro: non-finite position of particle " + std::to_string(i));
+  const double a = p_.radius;
+  for (size_t i = 0; i < x.size(); ++i)
+    for (size_t j = i + 1; j < x.size(); ++j) {
+      const double h = (x[j] - x[i]).norm() / a - 2.0;
+      if (h < p_.min_gap)
+        fail(ErrorKind::Numerical, "hydro: particles " + std::to_string(i) + " and " + std::to_string(j) +
+                                       " overlap (gap " + std::to_string(h) + " a < min_gap " +
+                                       std::to_string(p_.min_gap) + " a)");
+    }
+}
+
+bool StokesianSystem::need_far_field_rebuild(const std::vector<Eigen::Vector3d>& x) {
+  if (!far_valid_ || static_cast<int>(x.size()) != n_ || x_ref_.size() != x.size()) return true;
+  if (p_.refresh_fraction <= 0) return true;
+  double worst = 0;
+  for (size_t i = 0; i < x.size(); ++i)
+    for (size_t j = i + 1; j < x.size(); ++j) {
+      const Eigen::Vector3d r0 = x_ref_[j] - x_ref_[i];
+      const Eigen::Vector3d r1 = x[j] - x[i];
+      worst = std::max(worst, (r1 - r0).norm() / r0.norm());
+    }
+  stats_.last_max_change = worst;
+  return worst > p_.refresh_fraction;
+}
+
+void StokesianSystem::invalidate_far_field() {
+  far_valid_ = false;
+  if (n_ > 0) {
+    build_far_field();
+    assemble_R_FU();
+  }
+}
+
+void StokesianSystem::set_positions(const std::vector<Eigen::Vector3d>& x) {
+  validate(x);
+  const bool rebuild = need_far_field_rebuild(x);
+  n_ = static_cast<int>(x.size());
+  x_ = x;
+  if (rebuild) {
+    build_far_field();
+    stats_.last_max_change = 0;
+  } else {
+    ++stats_.far_field_reuses;
+  }
+  build_lubrication();
+  assemble_R_FU();
+}
+
+void StokesianSystem::build_far_field() {
+  const int N = n_, n5 = 5 * N, n11 = 11 * N;
+  const double a = p_.radius, mu = p_.viscosity;
+  Mfac_.setZero(n11, n11);
+  // global index of local block index l of particle k
+  auto g = [n5](int k, int l) { return l < 6 ? n5 + 6 * k + l : 5 * k + (l - 6); };
+  const Block11 self = pair_block(mobility_self_scalars(a, mu), Eigen::Vector3d::UnitX(), true);
+  auto place = [&](int ka, int kb, const Block11& B) {
+    for (int i = 0; i < 11; ++i) {
+      const int gi = g(ka, i);
+      for (int j = 0; j < 11; ++j) Mfac_(gi, g(kb, j)) = B(i, j);
+    }
+  };
+  for (int k = 0; k < N; ++k) place(k, k, self);
+  for (int i = 0; i < N; ++i)
+    for (int j = i + 1; j < N; ++j) {
+      const Eigen::Vector3d r = x_[j] - x_[i];
+      const double dist = r.norm();
+      const Block11 B = pair_block(mobility_pair_scalars(dist, a, mu), r / dist, false);
+      place(i, j, B);
+      place(j, i, B.transpose());
+    }
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(Mfac_);
+  if (llt.info() != Eigen::Success)
+    fail(ErrorKind::Numerical, "hydro: far-field grand mobility is not positive definite (overlapping particles?)");
+  const int n6 = 6 * N;
+  Eigen::MatrixXd W = Eigen::MatrixXd::Identity(n6, n6);
+  Mfac_.bottomRightCorner(n6, n6).triangularView<Eigen::Lower>().solveInPlace(W);
+  Rinf_uu_.setZero(n6, n6);
+  Rinf_uu_.selfadjointView<Eigen::Lower>().rankUpdate(W.transpose());
+  Rinf_uu_.triangularView<Eigen::StrictlyUpper>() = Rinf_uu_.transpose();
+  x_ref_ = x_;
+  far_valid_ = true;
+  ++stats_.far_field_builds;
+}
+
+void StokesianSystem::build_lubrication() {
+  lub_.clear();
+  const double a = p_.radius, mu = p_.viscosity;
+  for (int i = 0; i < n_; ++i)
+    for (int j = i + 1; j < n_; ++j) {
+      const Eigen::Vector3d r = x_[j] - x_[i];
+      const double dist = r.norm();
+      const double h = dist / a - 2.0;
+      if (h >= p_.lubrication_range) continue;
+      const double w = taper((h - p_.lubrication_full_gap) / (p_.lubrication_range - p_.lubrication_full_gap));
+      const double s_eff = 2.0 + std::max(h, p_.lubrication_cutoff);
+      const PairScalars L = lubrication_scalars(s_eff) * w;
+      const Eigen::Vector3d d = r / dist;
+      LubPair lp;
+      lp.a = i;
+      lp.b = j;
+      lp.aa = pair_block(resistance_block_scalars(L, 0, a, mu), d, true);
+      lp.bb = pair_block(resistance_block_scalars(L, 0, a, mu), -d, true);
+      lp.ab = pair_block(resistance_block_scalars(L, 1, a, mu), d, false);
+      lub_.push_back(lp);
+    }
+}
+
+void StokesianSystem::assemble_R_FU() {
+  R_FU_ = Rinf_uu_;
+  for (const LubPair& lp : lub_) {
+    R_FU_.block<6, 6>(6 * lp.a, 6 * lp.a) += lp.aa.topLeftCorner<6, 6>();
+    R_FU_.block<6, 6>(6 * lp.b, 6 * lp.b) += lp.bb.topLeftCorner<6, 6>();
+    R_FU_.block<6, 6>(6 * lp.a, 6 * lp.b) += lp.ab.topLeftCorner<6, 6>();
+    R_FU_.block<6, 6>(6 * lp.b, 6 * lp.a) += lp.ab.topLeftCorner<6, 6>().transpose();
+  }
+  R_llt_.compute(R_FU_);
+  if (R_llt_.info() != Eigen::Success) fail(ErrorKind::Numerical, "hydro: R_FU is not positive definite");
+}
+
+Eigen::Matrix3d StokesianSystem::shear_gradient(double gammadot) {
+  Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
+  G(2, 1) = gammadot;  // u_inf = gammadot y e_z
+  return G;
+}
+
+Eigen::VectorXd StokesianSystem::e_inf(const Eigen::Matrix3d& G) const {
+  if (!G.allFinite()) fail(ErrorKind::Numerical, "hydro: non-finite velocity gradient");
+  if (std::abs(G.trace()) > 1e-12 * (1 + G.norm())) fail(ErrorKind::Input, "hydro: velocity gradient must be traceless");
+  const Eigen::Matrix3d E = 0.5 * (G + G.transpose());
+  const Vec5 c = to_basis(E);
+  Eigen::VectorXd e(5 * n_);
+  for (int k = 0; k < n_; ++k) e.segment<5>(5 * k) = c;
+  return e;
+}
+
+Eigen::VectorXd StokesianSystem::undisturbed(const Eigen::Matrix3d& G) const {
+  // omega_inf = (1/2) curl u_inf
+  const Eigen::Vector3d om(0.5 * (G(2, 1) - G(1, 2)), 0.5 * (G(0, 2) - G(2, 0)), 0.5 * (G(1, 0) - G(0, 1)));
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(6 * n_);
+  for (int k = 0; k < n_; ++k) {
+    u.segment<3>(6 * k) = G * x_[k];
+    u.segment<3>(6 * k + 3) = om;
+  }
+  return u;
+}
+
+Eigen::VectorXd StokesianSystem::undisturbed(double gammadot) const { return undisturbed(shear_gradient(gammadot)); }
+Eigen::VectorXd StokesianSystem::R_FE_E(double gammadot) const { return R_FE_E(shear_gradient(gammadot)); }
+Motion StokesianSystem::solve_free(const Eigen::VectorXd& F_T, double gammadot) const {
+  if (!std::isfinite(gammadot)) fail(ErrorKind::Numerical, "hydro: non-finite shear rate");
+  return solve_free(F_T, shear_gradient(gammadot));
+}
+RigidMotion StokesianSystem::solve_rigid(const std::vector<std::vector<int>>& groups, const Eigen::VectorXd& F_T,
+                                         double gammadot) const {
+  if (!std::isfinite(gammadot)) fail(ErrorKind::Numerical, "hydro: non-finite shear rate");
+  return solve_rigid(groups, F_T, shear_gradient(gammadot));
+}
+Eigen::VectorXd StokesianSystem::stresslets(const Eigen::VectorXd& U_Omega, double gammadot) const {
+  return stresslets(U_Omega, shear_gradient(gammadot));
+}
+
+Eigen::VectorXd StokesianSystem::far_field_resistance_apply(const Eigen::VectorXd& eps5,
+                                                            const Eigen::VectorXd& du6) const {
+  Eigen::VectorXd v(11 * n_);
+  v.head(5 * n_) = eps5;
+  v.tail(6 * n_) = du6;
+  Mfac_.triangularView<Eigen::Lower>().solveInPlace(v);
+  Mfac_.triangularView<Eigen::Lower>().transpose().solveInPlace(v);
+  return v;
+}
+
+Eigen::VectorXd StokesianSystem::R_FE_E(const Eigen::Matrix3d& G) const {
+  SHEARAGG_CHECK(n_ > 0, "set_positions first");
+  const Eigen::VectorXd e = e_inf(G);
+  // F^H = -R_uu dU - R_ue eps with eps = -E_inf, so R_FE : E_inf = R_ue e.
+  Eigen::VectorXd out = far_field_resistance_apply(e, Eigen::VectorXd::Zero(6 * n_)).tail(6 * n_);
+  for (const LubPair& lp : lub_) {
+    const Vec5 ea = e.segment<5>(5 * lp.a), eb = e.segment<5>(5 * lp.b);
+    out.segment<6>(6 * lp.a) += lp.aa.block<6, 5>(0, 6) * ea + lp.ab.block<6, 5>(0, 6) * eb;
+    out.segment<6>(6 * lp.b) += lp.ab.block<5, 6>(6, 0).transpose() * ea + lp.bb.block<6, 5>(0, 6) * eb;
+  }
+  return out;
+}
+
+Eigen::VectorXd StokesianSystem::stresslets_from_relative(const Eigen::VectorXd& dU, const Eigen::Matrix3d& G) const {
+  const Eigen::VectorXd eps = -e_inf(G);
+  // S_fluid = R_eu dU + R_ee eps; the particle stresslet is S = -S_fluid.
+  Eigen::VectorXd Sf = far_field_resistance_apply(eps, dU).head(5 * n_);
+  for (const LubPair& lp : lub_) {
+    Eigen::Matrix<double, 11, 1> va, vb;
+    va << dU.segment<6>(6 * lp.a), eps.segment<5>(5 * lp.a);
+    vb << dU.segment<6>(6 * lp.b), eps.segment<5>(5 * lp.b);
+    Sf.segment<5>(5 * lp.a) += lp.aa.bottomRows<5>() * va + lp.ab.bottomRows<5>() * vb;
+    Sf.segment<5>(5 * lp.b) += lp.ab.rightCols<5>().transpose() * va + lp.bb.bottomRows<5>() * vb;
+  }
+  return -Sf;
+}
+
+Eigen::VectorXd StokesianSystem::stresslets(const Eigen::VectorXd& U_Omega, const Eigen::Matrix3d& G) const {
+  SHEARAGG_CHECK(U_Omega.size() == 6 * n_, "velocity vector size");
+  return stresslets_from_relative(U_Omega - undisturbed(G), G);
+}
+
+Eigen::VectorXd StokesianSystem::solve_resistance(const Eigen::VectorXd& b) const {
+  SHEARAGG_CHECK(b.size() == 6 * n_, "right-hand side size");
+  return R_llt_.solve(b);
+}
+
+Eigen::VectorXd StokesianSystem::solve_shifted(const Eigen::MatrixXd& J, double dt, const Eigen::VectorXd& b) const {
+  SHEARAGG_CHECK(J.rows() == 6 * n_ && J.cols() == 6 * n_ && b.size() == 6 * n_, "shifted system size");
+  if (!(dt > 0)) fail(ErrorKind::Numerical, "hydro: solve_shifted needs dt > 0");
+  const Eigen::MatrixXd A = R_FU_ / dt - J;
+  Eigen::LLT<Eigen::MatrixXd> llt(A);
+  if (llt.info() == Eigen::Success) return llt.solve(b);
+  return A.partialPivLu().solve(b);
+}
+
+Motion StokesianSystem::solve_free(const Eigen::VectorXd& F_T, const Eigen::Matrix3d& G) const {
+  SHEARAGG_CHECK(n_ > 0, "set_positions first");
+  if (F_T.size() != 6 * n_) fail(ErrorKind::Input, "hydro: force/torque vector must have 6N entries");
+  if (!F_T.allFinite()) fail(ErrorKind::Numerical, "hydro: non-finite forces or torques");
+  // E18: R_FU (U - u_inf) = F^coll + R_FE : E_inf.
+  const Eigen::VectorXd dU = R_llt_.solve(F_T + R_FE_E(G));
+  Motion m;
+  m.U_Omega = dU + undisturbed(G);
+  m.stresslet = stresslets_from_relative(dU, G);
+  return m;
+}
+
+RigidMotion StokesianSystem::solve_rigid(const std::vector<std::vector<int>>& groups, const Eigen::VectorXd& F_T,
+                                         const Eigen::Matrix3d& Gv) const {
+  SHEARAGG_CHECK(n_ > 0, "set_positions first");
+  if (F_T.size() != 6 * n_) fail(ErrorKind::Input, "hydro: force/torque vector must have 6N entries");
+  if (!F_T.allFinite()) fail(ErrorKind::Numerical, "hydro: non-finite forces or torques");
+  std::vector<int> owner(n_, -1);
+  std::vector<std::vector<int>> all = groups;
+  for (size_t g = 0; g < groups.size(); ++g) {
+    if (groups[g].empty()) fail(ErrorKind::Input, "hydro: rigid group " + std::to_string(g) + " is empty");
+    for (int k : groups[g]) {
+      if (k < 0 || k >= n_) fail(ErrorKind::Input, "hydro: rigid group " + std::to_string(g) + " names particle " +
+                                                     std::to_string(k) + " (have " + std::to_string(n_) + ")");
+      if (owner[k] >= 0) fail(ErrorKind::Input, "hydro: particle " + std::to_string(k) + " is in two rigid groups");
+      owner[k] = static_cast<int>(g);
+    }
+  }
+  for (int k = 0; k < n_; ++k)
+    if (owner[k] < 0) {
+      owner[k] = static_cast<int>(all.size());
+      all.push_back({k});
+    }
+  const int G = static_cast<int>(all.size());
+  std::vector<Eigen::Vector3d> X(G, Eigen::Vector3d::Zero());
+  for (int g = 0; g < G; ++g) {
+    for (int k : all[g]) X[g] += x_[k];
+    X[g] /= static_cast<double>(all[g].size());
+  }
+  const Eigen::Matrix3d E = 0.5 * (Gv + Gv.transpose());
+  // Kinematics: dU_k = Sigma_k dV_g + w_k, Sigma_k = [[I, -[r]x], [0, I]], w_k = (-E r, 0).
+  Eigen::MatrixXd Sig = Eigen::MatrixXd::Zero(6 * n_, 6 * G);
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(6 * n_);
+  for (int k = 0; k < n_; ++k) {
+    const int g = owner[k];
+    const Eigen::Vector3d r = x_[k] - X[g];
+    Sig.block<3, 3>(6 * k, 6 * g).setIdentity();
+    Sig.block<3, 3>(6 * k, 6 * g + 3) = -cross_matrix(r);
+    Sig.block<3, 3>(6 * k + 3, 6 * g + 3).setIdentity();
+    w.segment<3>(6 * k) = -E * r;
+  }
+  const Eigen::MatrixXd RS = R_FU_ * Sig;
+  const Eigen::MatrixXd A = Sig.transpose() * RS;
+  const Eigen::VectorXd rhs = Sig.transpose() * (F_T + R_FE_E(Gv) - R_FU_ * w);
+  Eigen::LLT<Eigen::MatrixXd> llt(A);
+  if (llt.info() != Eigen::Success) fail(ErrorKind::Numerical, "hydro: rigid-body resistance not positive definite");
+  const Eigen::VectorXd dV = llt.solve(rhs);
+  const Eigen::VectorXd dU = Sig * dV + w;
+  RigidMotion out;
+  const Eigen::VectorXd uinf = undisturbed(Gv);
+  out.particles.U_Omega = dU + uinf;
+  out.particles.stresslet = stresslets_from_relative(dU, Gv);
+  const Eigen::Vector3d Om = uinf.segment<3>(3);
+  for (size_t g = 0; g < groups.size(); ++g) {
+    out.centroid.push_back(X[g]);
+    out.velocity.push_back(dV.segment<3>(6 * g) + Gv * X[g]);
+    out.angular_velocity.push_back(dV.segment<3>(6 * g + 3) + Om);
+  }
+  return out;
+}
+
+}  // namespace shearagg::hydro

@@ -1,0 +1,133 @@
+// Stokesian dynamics of N equal spheres in the simple shear u_inf = gammadot y e_z
+// (MODEL.md section 3, E8; section 5, E16-E18). FTS level: grand resistance =
+// inverse of the far-field grand mobility (Durlofsky, Brady & Bossis 1987) plus, for
+// every pair inside the lubrication range, the exact two-sphere resistance minus its
+// two-body far-field part (Jeffrey & Onishi 1984; Jeffrey 1992), frozen at h = delta.
+//
+// Conventions (all vectors in internal units of HydroParams):
+//   * generalized velocities/forces, 6N: [U_0(3), Omega_0(3), U_1(3), Omega_1(3), ...];
+//   * stresslets, 5N: [c(S_0)(5), c(S_1)(5), ...] in the orthonormal basis of
+//     tensors.hpp (c = ((sqrt3+1)/2 Sxx + (sqrt3-1)/2 Syy, sqrt2 Sxy,
+//     (sqrt3-1)/2 Sxx + (sqrt3+1)/2 Syy, sqrt2 Sxz, sqrt2 Syz)); S is the particle
+//     stresslet of the bulk stress (isolated sphere: S = (20/3) pi mu a^3 E_inf);
+//   * E8: [F^H; T^H] = -R_FU . [U - u_inf(x); Omega - omega_inf] + R_FE : E_inf,
+//     R_FE : E_inf returned as a 6N vector for the given shear rate (u_inf = gdot y e_z,
+//     omega_inf = gdot/2 e_x, E_yz = E_zy = gdot/2);
+//   * S = -R_SU . [U - u_inf; Omega - omega_inf] + R_SE : E_inf.
+#pragma once
+#include <Eigen/Dense>
+#include <memory>
+#include <vector>
+
+#include "hydro/params.hpp"
+#include "hydro/tensors.hpp"
+
+namespace shearagg::hydro {
+
+// Result of a mobility solve. Velocities are absolute (lab frame, undisturbed flow
+// included); stresslets as 5-vectors per particle (see above).
+struct Motion {
+  Eigen::VectorXd U_Omega;   // 6N
+  Eigen::VectorXd stresslet;  // 5N
+};
+
+struct RigidMotion {
+  // Per group: translational velocity of the group's reference point (the centroid of
+  // its particle centres = centre of mass of equal spheres) and angular velocity.
+  std::vector<Eigen::Vector3d> velocity, angular_velocity;
+  std::vector<Eigen::Vector3d> centroid;
+  Motion particles;  // every particle's velocity, angular velocity and stresslet
+};
+
+// Statistics of the reuse strategy.
+struct ReuseStats {
+  long far_field_builds = 0;    // full far-field assemblies + inversions
+  long far_field_reuses = 0;    // set_positions calls that kept the far field
+  double last_max_change = 0;   // max_ij |r_ij - r_ij(ref)| / |r_ij(ref)| at the last call
+};
+
+class StokesianSystem {
+ public:
+  explicit StokesianSystem(HydroParams params = {});
+
+  const HydroParams& params() const { return p_; }
+
+  // Sets the configuration. Throws Error(Input) for an empty set, Error(Numerical)
+  // for non-finite coordinates or a pair with gap < params.min_gap (units of a).
+  // Rebuilds the far field unless the reuse criterion allows keeping it.
+  void set_positions(const std::vector<Eigen::Vector3d>& x);
+  // Forces a far-field rebuild at the next set_positions (or now if positions set).
+  void invalidate_far_field();
+
+  int size() const { return n_; }
+  const std::vector<Eigen::Vector3d>& positions() const { return x_; }
+
+  // Dense 6N x 6N R_FU (symmetric positive definite).
+  const Eigen::MatrixXd& R_FU() const { return R_FU_; }
+  // The 6N vector R_FE : E_inf for shear rate gammadot.
+  Eigen::VectorXd R_FE_E(double gammadot) const;
+  // Undisturbed flow at every particle: [u_inf(x_a), omega_inf] (6N).
+  Eigen::VectorXd undisturbed(double gammadot) const;
+
+  // General linear flows u_inf(x) = G x (G = velocity gradient, G_ij = du_i/dx_j; the
+  // shear of MODEL.md is G(2,1) = gammadot). E_inf = sym(G) must be traceless.
+  static Eigen::Matrix3d shear_gradient(double gammadot);
+  Eigen::VectorXd R_FE_E(const Eigen::Matrix3d& G) const;
+  Eigen::VectorXd undisturbed(const Eigen::Matrix3d& G) const;
+  Motion solve_free(const Eigen::VectorXd& F_T, const Eigen::Matrix3d& G) const;
+  RigidMotion solve_rigid(const std::vector<std::vector<int>>& groups, const Eigen::VectorXd& F_T,
+                          const Eigen::Matrix3d& G) const;
+  Eigen::VectorXd stresslets(const Eigen::VectorXd& U_Omega, const Eigen::Matrix3d& G) const;
+
+  // Overdamped balance E18 for the given colloidal forces/torques (6N, the forces
+  // acting on the particles besides the hydrodynamic ones): returns absolute
+  // velocities and the stresslets.
+  Motion solve_free(const Eigen::VectorXd& F_T, double gammadot) const;
+  // Rigid groups (each a list of particle indices moving as one body; particles in no
+  // group move freely; a particle may belong to one group only). F_T as above; each
+  // group's total force and torque about its centroid balance the hydrodynamics.
+  RigidMotion solve_rigid(const std::vector<std::vector<int>>& groups, const Eigen::VectorXd& F_T,
+                          double gammadot) const;
+
+  // Stresslets for given velocities (6N, absolute) at shear rate gammadot.
+  Eigen::VectorXd stresslets(const Eigen::VectorXd& U_Omega, double gammadot) const;
+
+  // Solves R_FU x = b with the cached Cholesky factor of R_FU.
+  Eigen::VectorXd solve_resistance(const Eigen::VectorXd& b) const;
+  // Solves (R_FU / dt - J) x = b (linearly-implicit integrators). Uses Cholesky when
+  // the matrix is positive definite (J symmetric negative semi-definite), else LU.
+  Eigen::VectorXd solve_shifted(const Eigen::MatrixXd& J, double dt, const Eigen::VectorXd& b) const;
+
+  const ReuseStats& reuse_stats() const { return stats_; }
+  // Number of pairs with a near-field correction at the current configuration.
+  int lubrication_pairs() const { return static_cast<int>(lub_.size()); }
+
+ private:
+  struct LubPair {
+    int a, b;
+    Block11 aa, ab, bb;  // resistance blocks in the per-particle [F,T,S] x [U,Omega,-E] layout
+  };
+  void validate(const std::vector<Eigen::Vector3d>& x) const;
+  bool need_far_field_rebuild(const std::vector<Eigen::Vector3d>& x);
+  void build_far_field();
+  void build_lubrication();
+  void assemble_R_FU();
+  Eigen::VectorXd e_inf(const Eigen::Matrix3d& G) const;  // 5N vector of E_inf in the basis
+  // Solves the far-field grand mobility: returns M^{-1} [eps(5N); du(6N)] in the same
+  // ordering (stresslet part first).
+  Eigen::VectorXd far_field_resistance_apply(const Eigen::VectorXd& eps5, const Eigen::VectorXd& du6) const;
+  Eigen::VectorXd stresslets_from_relative(const Eigen::VectorXd& dU, const Eigen::Matrix3d& G) const;
+
+  HydroParams p_;
+  int n_ = 0;
+  std::vector<Eigen::Vector3d> x_, x_ref_;
+  bool far_valid_ = false;
+  Eigen::MatrixXd Mfac_;      // Cholesky factor (lower) of the permuted grand mobility [S; FT]
+  Eigen::MatrixXd Rinf_uu_;   // 6N x 6N far-field resistance (Schur complement inverse)
+  std::vector<LubPair> lub_;
+  Eigen::MatrixXd R_FU_;
+  Eigen::LLT<Eigen::MatrixXd> R_llt_;
+  ReuseStats stats_;
+};
+
+}  // namespace shearagg::hydro

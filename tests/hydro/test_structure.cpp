@@ -1,0 +1,252 @@
+// Structural properties of the grand resistance that hold exactly for any
+// configuration (symmetry, positive definiteness, frame covariance, continuity of the
+// near-field correction, far-field limit), solver identities, and bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/error.hpp"
+#include "hydro/stokesian_system.hpp"
+
+using namespace shearagg::hydro;
+using V3 = Eigen::Vector3d;
+
+namespace {
+// Random non-overlapping configuration: n spheres, each new one placed at a random
+// direction from a random existing one with a gap drawn log-uniformly in
+// [1e-5, 1] a (so near-contact pairs, including gaps below delta, are present).
+std::vector<V3> random_cluster(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<V3> x = {V3(0, 0, 0)};
+  while (static_cast<int>(x.size()) < n) {
+    const V3& base = x[static_cast<size_t>(u(rng) * x.size())];
+    V3 dir(2 * u(rng) - 1, 2 * u(rng) - 1, 2 * u(rng) - 1);
+    if (dir.norm() < 0.1) continue;
+    const double gap = std::pow(10.0, -5 + 5 * u(rng));
+    const V3 c = base + dir.normalized() * (2 + gap);
+    bool ok = true;
+    for (const auto& y : x) ok = ok && (c - y).norm() >= 2 + 1e-5;
+    if (ok) x.push_back(c);
+  }
+  return x;
+}
+Eigen::MatrixXd block_rotation(const Eigen::Matrix3d& Q, int n6) {
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(n6, n6);
+  for (int k = 0; k < n6 / 3; ++k) B.block<3, 3>(3 * k, 3 * k) = Q;
+  return B;
+}
+}  // namespace
+
+// R_FU is symmetric positive definite (Cholesky succeeds, smallest eigenvalue > 0).
+TEST(Structure, SymmetricPositiveDefinite) {
+  for (unsigned seed : {1u, 2u, 3u, 4u}) {
+    StokesianSystem sys;
+    sys.set_positions(random_cluster(12, seed));
+    const Eigen::MatrixXd& R = sys.R_FU();
+    EXPECT_LT((R - R.transpose()).norm(), 1e-12 * R.norm()) << "seed " << seed;
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(R);
+    EXPECT_GT(es.eigenvalues().minCoeff(), 0.0) << "seed " << seed;
+    EXPECT_GT(sys.lubrication_pairs(), 10);
+  }
+}
+
+// Rotating the configuration by Q rotates R_FU (R(Qx) = Q R(x) Q^T blockwise) and
+// R_FE : E for the rotated flow gradient Q G Q^T; translating changes nothing (R) and
+// adds u_inf(c) to every free-particle velocity (Galilean invariance of linear flows).
+TEST(Structure, FrameCovariance) {
+  const auto x = random_cluster(8, 7);
+  const Eigen::Matrix3d Q = (Eigen::AngleAxisd(0.7, V3(1, 2, -0.5).normalized())).toRotationMatrix();
+  const V3 c(3.0, -1.5, 2.25);
+  std::vector<V3> xq, xt;
+  for (const auto& p : x) {
+    xq.push_back(Q * p);
+    xt.push_back(p + c);
+  }
+  StokesianSystem s0, sq, st;
+  s0.set_positions(x);
+  sq.set_positions(xq);
+  st.set_positions(xt);
+  const Eigen::MatrixXd B = block_rotation(Q, 48);
+  const Eigen::MatrixXd& R0 = s0.R_FU();
+  EXPECT_LT((sq.R_FU() - B * R0 * B.transpose()).norm(), 1e-10 * R0.norm());
+  EXPECT_LT((st.R_FU() - R0).norm(), 1e-12 * R0.norm());
+  const Eigen::Matrix3d G = StokesianSystem::shear_gradient(1.0);
+  const Eigen::VectorXd f0 = s0.R_FE_E(G), fq = sq.R_FE_E(Q * G * Q.transpose());
+  EXPECT_LT((fq - B * f0).norm(), 1e-10 * f0.norm());
+  Eigen::VectorXd F = Eigen::VectorXd::Zero(48);
+  F(0) = 0.3, F(13) = -0.2, F(29) = 0.1;
+  const Motion m0 = s0.solve_free(F, 1.0), mt = st.solve_free(F, 1.0);
+  Eigen::VectorXd shift = Eigen::VectorXd::Zero(48);
+  for (int k = 0; k < 8; ++k) shift(6 * k + 2) = c.y();  // u_inf(c) = gdot c_y e_z
+  EXPECT_LT((mt.U_Omega - m0.U_Omega - shift).norm(), 1e-10 * m0.U_Omega.norm());
+  EXPECT_LT((mt.stresslet - m0.stresslet).norm(), 1e-10 * m0.stresslet.norm());
+}
+
+// The near-field correction is continuous at the edge of its range and vanishes
+// there: correction(h) = R_FU(default) - R_FU(no near field) for a pair at gap h.
+TEST(Structure, LubricationVanishesContinuouslyAtRangeEdge) {
+  HydroParams def;
+  HydroParams off;  // near field only below 2.1e-4 a gap: none at the gaps tested
+  off.lubrication_full_gap = 2e-4;
+  off.lubrication_range = 2.1e-4;
+  auto correction = [&](double h) {
+    StokesianSystem a(def), b(off);
+    const std::vector<V3> x = {V3(0, 0, 0), V3(0.6 * (2 + h), 0.8 * (2 + h), 0)};
+    a.set_positions(x);
+    b.set_positions(x);
+    return Eigen::MatrixXd(a.R_FU() - b.R_FU());
+  };
+  const double edge = def.lubrication_range;
+  const double full = correction(def.lubrication_full_gap).norm();
+  EXPECT_GT(full, 1e-3);  // a real correction inside the range
+  EXPECT_EQ(correction(edge + 1e-9).norm(), 0.0);
+  // C2 taper: correction(edge - e) ~ 10 e^3 (e in units of the taper width 1 a) times
+  // the untapered correction, which is smaller than `full`.
+  for (double e : {1e-2, 1e-3}) EXPECT_LT(correction(edge - e).norm(), 11 * e * e * e * full) << e;
+  // and it shrinks monotonically across the taper
+  double prev = full;
+  for (double h = def.lubrication_full_gap + 0.1; h < edge; h += 0.1) {
+    const double c = correction(h).norm();
+    EXPECT_LT(c, prev) << h;
+    prev = c;
+  }
+}
+
+// Far apart, force-free particles follow the undisturbed flow: the disturbance of a
+// force-free sphere in shear decays as (a/r)^2, so at r = 1e3 a the relative velocity
+// is below 1e-5 gdot a.
+TEST(Structure, FarApartFollowTheFlow) {
+  StokesianSystem sys;
+  sys.set_positions({V3(0, 0, 0), V3(1000, 300, -200), V3(-400, 900, 1000)});
+  const Motion m = sys.solve_free(Eigen::VectorXd::Zero(18), 1.0);
+  EXPECT_LT((m.U_Omega - sys.undisturbed(1.0)).cwiseAbs().maxCoeff(), 1e-5);
+  EXPECT_EQ(sys.lubrication_pairs(), 0);
+}
+
+// solve_rigid with every particle its own group is solve_free; a rigid group satisfies
+// its force/torque balance and moves rigidly.
+TEST(Structure, RigidSolverIdentities) {
+  StokesianSystem sys;
+  const auto x = random_cluster(7, 11);
+  sys.set_positions(x);
+  Eigen::VectorXd F = Eigen::VectorXd::Random(42);
+  const Motion free = sys.solve_free(F, 1.0);
+  const RigidMotion single = sys.solve_rigid({}, F, 1.0);
+  EXPECT_LT((single.particles.U_Omega - free.U_Omega).norm(), 1e-10 * free.U_Omega.norm());
+  const std::vector<int> grp = {0, 2, 3, 5};
+  const RigidMotion rm = sys.solve_rigid({grp}, F, 1.0);
+  const Eigen::VectorXd dU = rm.particles.U_Omega - sys.undisturbed(1.0);
+  const Eigen::VectorXd FH = -sys.R_FU() * dU + sys.R_FE_E(1.0);
+  V3 f = V3::Zero(), t = V3::Zero();
+  for (int k : grp) {
+    const V3 r = x[k] - rm.centroid[0];
+    const V3 Fk = FH.segment<3>(6 * k) + F.segment<3>(6 * k);
+    f += Fk;
+    t += FH.segment<3>(6 * k + 3) + F.segment<3>(6 * k + 3) + r.cross(Fk);
+    const V3 Uk = rm.velocity[0] + rm.angular_velocity[0].cross(r);
+    EXPECT_LT((rm.particles.U_Omega.segment<3>(6 * k) - Uk).norm(), 1e-10);
+    EXPECT_LT((rm.particles.U_Omega.segment<3>(6 * k + 3) - rm.angular_velocity[0]).norm(), 1e-10);
+  }
+  EXPECT_LT(f.norm() + t.norm(), 1e-9 * F.norm());
+  for (int k : {1, 4, 6}) {  // free particles: their own balance
+    const Eigen::Matrix<double, 6, 1> b = FH.segment<6>(6 * k) + F.segment<6>(6 * k);
+    EXPECT_LT(b.norm(), 1e-9 * F.norm());
+  }
+}
+
+// (R/dt - J) x = b is solved exactly (residual), for a symmetric negative J (Cholesky)
+// and a non-symmetric J (LU fallback).
+TEST(Structure, ShiftedSolve) {
+  StokesianSystem sys;
+  sys.set_positions(random_cluster(5, 3));
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(30);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Random(30, 30);
+  for (const Eigen::MatrixXd& J : {Eigen::MatrixXd(-A * A.transpose()), Eigen::MatrixXd(50 * A)}) {
+    const Eigen::VectorXd x = sys.solve_shifted(J, 1e-2, b);
+    EXPECT_LT((sys.R_FU() / 1e-2 * x - J * x - b).norm(), 1e-9 * b.norm());
+  }
+  EXPECT_LT((sys.R_FU() * sys.solve_resistance(b) - b).norm(), 1e-10 * b.norm());
+}
+
+// Reuse: with refresh_fraction f, a move that changes every separation vector by less
+// than f keeps the far field (lubrication still updated); a larger move rebuilds it.
+TEST(Structure, ReuseCriterion) {
+  HydroParams p;
+  p.refresh_fraction = 0.01;
+  StokesianSystem sys(p);
+  auto x = random_cluster(6, 5);
+  sys.set_positions(x);
+  EXPECT_EQ(sys.reuse_stats().far_field_builds, 1);
+  auto y = x;
+  y[1] += V3(0.004, 0, 0);  // < 1 % of every distance (>= 2)
+  sys.set_positions(y);
+  EXPECT_EQ(sys.reuse_stats().far_field_builds, 1);
+  EXPECT_EQ(sys.reuse_stats().far_field_reuses, 1);
+  EXPECT_GT(sys.reuse_stats().last_max_change, 0.0);
+  y[1] += V3(0.05, 0, 0);
+  sys.set_positions(y);
+  EXPECT_EQ(sys.reuse_stats().far_field_builds, 2);
+  // the reused far field differs from a fresh one only by the far-field change
+  StokesianSystem fresh;
+  y[2] += V3(0, 0.005, 0);
+  sys.set_positions(y);
+  fresh.set_positions(y);
+  EXPECT_EQ(sys.reuse_stats().far_field_builds, 2);
+  const double rel = (sys.R_FU() - fresh.R_FU()).norm() / fresh.R_FU().norm();
+  EXPECT_GT(rel, 0.0);
+  EXPECT_LT(rel, 1e-2);
+}
+
+TEST(BadInput, ErrorsNotCrashes) {
+  StokesianSystem sys;
+  EXPECT_THROW(sys.set_positions({}), shearagg::Error);
+  try {
+    sys.set_positions({});
+  } catch (const shearagg::Error& e) {
+    EXPECT_EQ(e.kind(), shearagg::ErrorKind::Input);
+  }
+  EXPECT_THROW(sys.set_positions({V3(0, 0, 0), V3(std::nan(""), 0, 0)}), shearagg::Error);
+  EXPECT_THROW(sys.set_positions({V3(0, 0, 0), V3(INFINITY, 0, 0)}), shearagg::Error);
+  try {
+    sys.set_positions({V3(0, 0, 0), V3(1.5, 0, 0)});  // gap -0.5 a
+    FAIL() << "overlap accepted";
+  } catch (const shearagg::Error& e) {
+    EXPECT_EQ(e.kind(), shearagg::ErrorKind::Numerical);
+  }
+  // a JKR-like contact (gap -0.004 a) is accepted and uses the h = delta correction
+  EXPECT_NO_THROW(sys.set_positions({V3(0, 0, 0), V3(1.996, 0, 0)}));
+  EXPECT_THROW(sys.solve_free(Eigen::VectorXd::Zero(5), 1.0), shearagg::Error);
+  EXPECT_THROW(sys.solve_free(Eigen::VectorXd::Constant(12, std::nan("")), 1.0), shearagg::Error);
+  EXPECT_THROW(sys.solve_rigid({{0, 7}}, Eigen::VectorXd::Zero(12), 1.0), shearagg::Error);
+  EXPECT_THROW(sys.solve_rigid({{0, 1}, {1}}, Eigen::VectorXd::Zero(12), 1.0), shearagg::Error);
+  HydroParams bad;
+  bad.lubrication_range = 0.5;  // below full gap
+  EXPECT_THROW(StokesianSystem{bad}, shearagg::Error);
+}
+
+// Reuse accuracy against the exact reference (a full re-inversion at every step): two
+// small rigid aggregates carried by the shear; with refresh fraction f the velocity
+// error stays below f of the disturbance motion (measured ~0.35 f, docs/hydro.md).
+TEST(Structure, ReuseErrorBoundedByFraction) {
+  auto x = random_cluster(5, 21);
+  for (const V3& p : random_cluster(5, 22)) x.push_back(p + V3(0.5, 3.0, -9.0));
+  std::vector<std::vector<int>> groups = {{0, 1, 2, 3, 4}, {5, 6, 7, 8, 9}};
+  HydroParams p;
+  p.refresh_fraction = 0.02;
+  StokesianSystem reuse(p), full;
+  const Eigen::VectorXd F = Eigen::VectorXd::Zero(60);
+  double worst = 0;
+  for (int step = 0; step < 40; ++step) {
+    reuse.set_positions(x);
+    full.set_positions(x);
+    const RigidMotion a = reuse.solve_rigid(groups, F, 1.0), b = full.solve_rigid(groups, F, 1.0);
+    const double dist = (b.particles.U_Omega - full.undisturbed(1.0)).norm();
+    worst = std::max(worst, (a.particles.U_Omega - b.particles.U_Omega).norm() / dist);
+    for (int k = 0; k < 10; ++k) x[k] += 0.01 * b.particles.U_Omega.segment<3>(6 * k);
+  }
+  EXPECT_GT(reuse.reuse_stats().far_field_reuses, 5);  // the strategy was exercised
+  EXPECT_LT(worst, p.refresh_fraction);
+  EXPECT_GT(worst, 0.0);
+}

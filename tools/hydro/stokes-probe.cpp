@@ -1,0 +1,41 @@
+// stokes-probe: Stokesian dynamics of one configuration, JSON in, JSON out
+// (docs/hydro.md). A thin main: parse, call shearagg::hydro::run_probe, print.
+#include <iostream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/atomic_file.hpp"
+#include "hydro/probe.hpp"
+#include "tool_main.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "stokes-probe: velocities, angular velocities, stresslets and rigid-group motion of N equal spheres in the "
+      "shear u = gammadot y e_z (FTS Stokesian dynamics, MODEL.md section 3). Input JSON keys: positions (required), "
+      "groups, forces, torques, shear_rate, params; see docs/hydro.md."};
+  shearagg::add_standard_flags(app);
+  std::string input = "-", output = "-";
+  app.add_option("input", input, "input JSON file ('-' = stdin)");
+  app.add_option("-o,--output", output, "output JSON file ('-' = stdout)");
+  return shearagg::run_tool(app, "stokes-probe", argc, argv, [&] {
+    std::string text;
+    if (input == "-") {
+      text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());
+    } else {
+      text = shearagg::read_text_file(input);
+    }
+    nlohmann::json in;
+    try {
+      in = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+      shearagg::fail(shearagg::ErrorKind::Input, "cannot parse " + (input == "-" ? std::string("stdin") : input) + ": " + e.what());
+    }
+    const std::string out = shearagg::hydro::run_probe(in).dump(2) + "\n";
+    if (output == "-") {
+      std::cout << out;
+    } else {
+      shearagg::write_text_atomically(output, out);
+    }
+  });
+}
