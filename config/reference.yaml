@@ -1,0 +1,26 @@
+# shearagg reference run (MODEL.md table 1): N0 = 200, three realizations per population.
+# 1200 events per realization cover the AR sample at 600 events and the size curves'
+# time range (docs/workflow.md, "Reference run"). Segments of 50 events: 24 jobs per chain.
+run: reference
+populations: [A, B]
+realizations: 3
+seed_base: 20240
+events: 1200
+segment_events: 50
+keep_encounters: false
+analysis:
+  sample_every: 100
+  ar_event: 600
+  ar_min_size: 5
+  fractal_every: 100
+  fractal_min_size: 8
+  plot_every: 10
+resources:
+  segment_minutes_per_event: 3.0
+  segment_mem_mb: 4000
+model:
+  config_version: 1
+  system:
+    n0: 200
+  dem:
+    model: ballistic      # the lead flips this to stokesian once dem-encounter provides it

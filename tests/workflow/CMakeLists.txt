@@ -1,0 +1,36 @@
+# Tests of the Snakemake workflow (tests/workflow/test_workflow.py; docs/workflow.md).
+# They drive the real executables in ${PROJECT_BINARY_DIR}/tools through Snakemake and
+# Debian's Python (h5py, numpy, matplotlib, yaml, jsonschema); label "no_sanitizer" keeps
+# them out of the sanitizer build (they test the workflow, not the C++).
+set(SHEARAGG_WF_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python with h5py/numpy/matplotlib for the workflow tests")
+find_program(SHEARAGG_SNAKEMAKE snakemake)
+if(NOT SHEARAGG_SNAKEMAKE OR NOT EXISTS "${SHEARAGG_WF_PYTHON}")
+  message(STATUS "workflow tests disabled: snakemake or ${SHEARAGG_WF_PYTHON} not found")
+  return()
+endif()
+
+set(_wf_driver ${CMAKE_CURRENT_SOURCE_DIR}/test_workflow.py)
+set(_wf_tools ${PROJECT_BINARY_DIR}/tools)
+set(_wf_work ${CMAKE_CURRENT_BINARY_DIR}/work)
+
+function(shearagg_workflow_test name check timeout heavy)
+  add_test(NAME ${name}
+           COMMAND ${SHEARAGG_WF_PYTHON} ${_wf_driver} ${check}
+                   --source ${PROJECT_SOURCE_DIR} --bin ${_wf_tools} --work ${_wf_work})
+  set_tests_properties(${name} PROPERTIES
+    LABELS "workflow;no_sanitizer"
+    TIMEOUT ${timeout}
+    SKIP_RETURN_CODE 77
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+  if(heavy)
+    # Jobs use both cores: do not run two workflow runs at the same time.
+    set_tests_properties(${name} PROPERTIES RESOURCE_LOCK shearagg_workflow_cores PROCESSORS 2)
+  endif()
+endfunction()
+
+shearagg_workflow_test(workflow_dryrun dryrun 120 0)
+shearagg_workflow_test(workflow_lint lint 120 0)
+shearagg_workflow_test(workflow_schema schema 120 0)
+shearagg_workflow_test(workflow_e2e_ballistic e2e 400 1)
+shearagg_workflow_test(workflow_e2e_dem e2e-dem 3600 1)
+shearagg_workflow_test(workflow_resume resume 300 1)

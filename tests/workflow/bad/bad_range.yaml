@@ -1,0 +1,5 @@
+run: bad
+events: 10
+realizations: 0
+model:
+  config_version: 1

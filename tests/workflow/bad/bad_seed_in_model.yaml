@@ -1,0 +1,5 @@
+run: bad
+events: 10
+model:
+  config_version: 1
+  seed: 3

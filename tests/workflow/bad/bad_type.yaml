@@ -1,0 +1,6 @@
+run: bad
+events: 10
+model:
+  config_version: 1
+  system:
+    n0: many

@@ -1,0 +1,467 @@
+#!/usr/bin/env python3
+"""Tests of the Snakemake workflow (registered with CTest by tests/workflow/CMakeLists.txt).
+
+    test_workflow.py CHECK --source SRC --bin TOOLS --work DIR
+CHECK is one of
+  dryrun   dry runs of config/quick.yaml (the embedded default), config/reference.yaml and the
+           SLURM profile; the reference run's config resolves to MODEL.md table 1
+  lint     snakemake --lint reports nothing
+  schema   bad configs are rejected at start with a message naming the file and the key
+  e2e      tiny end-to-end run with the ballistic resolver (tiny_ballistic.yaml)
+  e2e-dem  the same with the Stokesian DEM for a few events (tiny_dem.yaml); exits 77 (CTest
+           "skipped") with a message while dem-encounter reports the model "not available yet"
+  resume   a run interrupted twice in mid-segment (SIGINT, then SIGKILL) and restarted ends with
+           exactly the result of an uninterrupted run; finished segments are not recomputed
+Exit 0 = pass, 1 = fail, 77 = skipped.
+"""
+import argparse
+import glob
+import json
+import math
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+import yaml
+
+SKIP = 77
+SNAKEMAKE = shutil.which("snakemake", path="/usr/bin:" + os.environ.get("PATH", "")) or "snakemake"
+PY = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+class Fail(Exception):
+    pass
+
+
+def check(cond, msg):
+    if not cond:
+        raise Fail(msg)
+
+
+class Ctx:
+    def __init__(self, a):
+        self.src = os.path.abspath(a.source)
+        self.bin = os.path.abspath(a.bin)
+        self.work = os.path.abspath(a.work)
+
+    def smk_cmd(self, workdir, configfile=None, extra=(), cores=2, config=()):
+        # --configfile and --config take every following word: targets and options go first
+        cmd = [SNAKEMAKE, *extra, "--snakefile", os.path.join(self.src, "workflow", "Snakefile"),
+               "--directory", workdir, "--cores", str(cores)]
+        if configfile:
+            cmd += ["--configfile", configfile]
+        return cmd + ["--config", f"bin_dir={self.bin}", f"python={PY}", *config]
+
+    def smk(self, workdir, configfile=None, extra=(), expect_ok=True, timeout=600, config=()):
+        os.makedirs(workdir, exist_ok=True)
+        cmd = self.smk_cmd(workdir, configfile, extra, config=config)
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+        if expect_ok and p.returncode != 0:
+            raise Fail(f"snakemake failed (exit {p.returncode}): {' '.join(cmd)}\n{p.stdout[-3000:]}\n{p.stderr[-6000:]}")
+        return p
+
+    def fresh(self, name):
+        d = os.path.join(self.work, name)
+        if os.path.exists(d):
+            shutil.rmtree(d)
+        os.makedirs(d)
+        return d
+
+
+# ---------------------------------------------------------------- dry runs, lint, schema
+def t_dryrun(c):
+    d = c.fresh("dryrun")
+    p = c.smk(d, None, ["-n"])
+    check("segment" in p.stdout + p.stderr, "dry run of the default config lists no segment job")
+    quick = yaml.safe_load(open(os.path.join(c.src, "config", "quick.yaml")))
+    for cfg, run in ((None, quick["run"]), (os.path.join(c.src, "config", "reference.yaml"), "reference")):
+        p = c.smk(d, cfg, ["-n"])
+        out = p.stdout + p.stderr
+        check("segment" in out and "report" in out, f"dry run of {cfg or 'the default config'}: no segment/report job")
+        check(f"results/{run}/report.html" in out, f"dry run of {cfg}: report of run '{run}' not planned")
+    ref = os.path.join(c.src, "config", "reference.yaml")
+    p = c.smk(d, ref, ["-n", "--profile", os.path.join(c.src, "workflow", "profiles", "slurm")])
+    check("segment" in p.stdout + p.stderr, "dry run with the SLURM profile plans no segment")
+    # The reference run resolves to MODEL.md table 1 (run only the run_config jobs).
+    c.smk(d, ref, ["results/reference/A/r0/config.json", "results/reference/B/r2/config.json"])
+    n_seg = None
+    for pop, k in (("A", 0), ("B", 2)):
+        doc = json.load(open(os.path.join(d, "results", "reference", pop, f"r{k}", "config.json")))
+        check(doc["population"] == pop, f"reference {pop} r{k}: population {doc['population']}")
+        check(doc["seed"] == 20240 + 1000 * "AB".index(pop) + k, f"reference {pop} r{k}: seed {doc['seed']}")
+        s = doc["system"]
+        table1 = {"radius": 5e-7, "volume_fraction": 1e-4, "n0": 200, "shear_rate": 10.0, "viscosity": 1e-3}
+        for key, v in table1.items():
+            check(math.isclose(s[key], v, rel_tol=1e-12), f"reference config system.{key} = {s[key]}, MODEL.md: {v}")
+        check(doc["dem"]["n_rot"] == 8 and math.isclose(doc["dem"]["dt_base"], 1e-7), "reference dem defaults")
+        check(math.isclose(doc["interactions"]["hamaker"], 0.97e-20), "reference hamaker")
+        # The tools accept the written config (same schema).
+        snap = os.path.join(d, f"init_{pop}.h5")
+        q = subprocess.run([os.path.join(c.bin, "population-update"), "--init", "--config",
+                            os.path.join(d, "results", "reference", pop, f"r{k}", "config.json"), "--out", snap],
+                           capture_output=True, text=True)
+        check(q.returncode == 0, f"population-update rejects the workflow's run config: {q.stderr}")
+    ref_cfg = yaml.safe_load(open(ref))
+    check(ref_cfg["realizations"] == 3 and ref_cfg["events"] >= 600, "reference: 3 realizations, >= 600 events")
+    n_seg = math.ceil(ref_cfg["events"] / ref_cfg["segment_events"])
+    check(n_seg < 480 // 2, f"reference chain of {n_seg} segments is too close to Snakemake's recursion limit")
+
+
+def t_lint(c):
+    d = c.fresh("lint")
+    for cfg in (None, os.path.join(c.src, "config", "reference.yaml")):
+        p = c.smk(d, cfg, ["--lint"], expect_ok=False)
+        out = p.stdout + p.stderr
+        check(p.returncode == 0 and "Lints for" not in out, f"snakemake --lint is not clean:\n{out[-4000:]}")
+
+
+BAD = {  # file -> strings the error message must contain (the file and the key)
+    "bad_type.yaml": ["model.system.n0", "is not of type 'integer'"],
+    "bad_unknown_key.yaml": ["model.dem", "modle"],
+    "bad_seed_in_model.yaml": ["model.seed", "not allowed"],
+    "bad_range.yaml": ["realizations", "less than the minimum"],
+    "bad_fractal_every.yaml": ["analysis.fractal_every", "multiple"],
+    "bad_too_many_segments.yaml": ["segment_events", "recursion"],
+    "bad_yaml_number.yaml": ["model.system.radius", "is not of type 'number'"],
+}
+
+
+def t_schema(c):
+    d = c.fresh("schema")
+    for name, needles in BAD.items():
+        path = os.path.join(HERE, "bad", name)
+        p = c.smk(d, path, ["-n"], expect_ok=False)
+        out = p.stdout + p.stderr
+        check(p.returncode != 0, f"{name}: the workflow accepted a bad config")
+        line = next((ln for ln in out.splitlines() if "invalid workflow configuration" in ln), "")
+        check(line, f"{name}: no 'invalid workflow configuration' message:\n{out[-2000:]}")
+        for n in needles + [name]:
+            check(n in line, f"{name}: message does not mention '{n}': {line}")
+        print(f"  {name}: {line.strip()}")
+    # A good config written from scratch passes.
+    good = os.path.join(d, "good.yaml")
+    yaml.safe_dump({"run": "good", "events": 10, "model": {"config_version": 1}}, open(good, "w"))
+    c.smk(d, good, ["-n"])
+
+
+# ---------------------------------------------------------------- end-to-end
+def snapshot_data(path):
+    """Every dataset and root attribute of an HDF5 file, for exact comparisons."""
+    out = {}
+    with h5py.File(path, "r") as f:
+        for k, v in f.attrs.items():
+            out["@" + k] = v
+        f.visititems(lambda name, obj: out.__setitem__(name, obj[()]) if isinstance(obj, h5py.Dataset) else None)
+    return out
+
+
+def same_data(a, b):
+    if a.keys() != b.keys():
+        return False
+    for k in a:
+        x, y = a[k], b[k]
+        if isinstance(x, np.ndarray):
+            if not (x.shape == y.shape and (x.dtype.kind == "O" and list(x) == list(y) or np.array_equal(x, y))):
+                return False
+        elif x != y:
+            return False
+    return True
+
+
+def expected_bounds(cfg):
+    ev, seg, an = cfg["events"], cfg["segment_events"], cfg.get("analysis", {})
+    se = an.get("sample_every", 100)
+    ar = an.get("ar_event", 600)
+    ar = ev if ar is None or ar > ev else ar
+    samples = sorted(set(range(se, ev + 1, se)) | {ev, ar})
+    return sorted(set(range(0, ev + 1, seg)) | {ev} | set(samples)), samples
+
+
+def check_run(c, d, cfg):
+    run = os.path.join(d, "results", cfg["run"])
+    pops, nreal = cfg["populations"], cfg["realizations"]
+    bounds, samples = expected_bounds(cfg)
+    n0 = cfg["model"]["system"]["n0"]
+    # 1. Everything declared exists, nothing is left to do.
+    p = c.smk(d, cfg["_path"], ["-n"])
+    check("Nothing to be done" in p.stdout + p.stderr, f"a dry run after the run still plans jobs:\n{p.stdout[-2000:]}")
+    p = c.smk(d, cfg["_path"], ["--summary"])
+    files = [ln.split("\t")[0] for ln in p.stdout.splitlines()[1:] if ln.strip() and "\t" in ln]
+    check(len(files) > 20, f"snakemake --summary lists only {len(files)} files")
+    for f in files:
+        check(os.path.exists(os.path.join(d, f)), f"declared output missing: {f}")
+    figs = ["fig1_mean_size", "fig2_monomer_dimer_fractions", "fig3_sauter_diameter", "fig4_aggregate_pictures",
+            "fig5_coordination", "fig6_trimer_angle", "fig7_aspect_ratio", "fig8_mass_size"]
+    for fg in figs:
+        for ext, magic in (("png", b"\x89PNG"), ("pdf", b"%PDF")):
+            path = os.path.join(run, "figures", f"{fg}.{ext}")
+            check(os.path.exists(path), f"missing figure {path}")
+            with open(path, "rb") as fh:
+                check(fh.read(4) == magic and os.path.getsize(path) > 5000, f"{path} is not a real {ext}")
+    for f in ("summary.json", "report.html", "workflow_config.yaml"):
+        check(os.path.exists(os.path.join(run, f)), f"missing {f}")
+    html = open(os.path.join(run, "report.html"), encoding="utf-8").read()
+    check(html.count("<img src=\"data:image/png;base64,") == 8, "report.html does not embed the 8 figures")
+    for word in ("mc-schedule", "dem-encounter", "population-update", "analyze-morphology", "fit-fractal",
+                 "h5py", "matplotlib", "snakemake", "seed"):
+        check(word in html, f"report.html does not mention {word}")
+    check("http://" not in html.replace("http://json-schema.org", "") and "https://" not in html,
+          "report.html refers to the network")
+    check(not glob.glob(os.path.join(run, "*", "r*", "work", "*")), "per-segment work folders left behind")
+    leftovers = [f for f in glob.glob(os.path.join(run, "**", ".*tmp*"), recursive=True)]
+    check(not leftovers, f"temporary files left behind: {leftovers[:3]}")
+    # 2-3. History consistent with the snapshots, particles conserved.
+    for pop in pops:
+        for k in range(nreal):
+            rd = os.path.join(run, pop, f"r{k}")
+            final = snapshot_data(os.path.join(rd, "snapshots", f"e{cfg['events']:07d}.h5"))
+            fh = {c_: final[f"history/{c_}"] for c_ in ("event_index", "time", "n_aggregates", "mean_size",
+                                                          "n_doublings", "d32", "outcome")}
+            check(list(fh["event_index"]) == list(range(-1, cfg["events"])),
+                  f"{pop} r{k}: final history event_index is not -1..{cfg['events'] - 1}")
+            check(np.all(np.diff(fh["time"]) > 0), f"{pop} r{k}: history time not increasing")
+            for b in bounds:
+                sp = os.path.join(rd, "snapshots", f"e{b:07d}.h5")
+                check(os.path.exists(sp), f"missing snapshot {sp}")
+                s = snapshot_data(sp)
+                check(s["@next_event"] == b, f"{sp}: next_event {s['@next_event']} != {b}")
+                n = b + 1
+                for col, v in fh.items():
+                    hv = s[f"history/{col}"]
+                    check(len(hv) == n and (list(hv) == list(v[:n])),
+                          f"{sp}: history/{col} is not the first {n} rows of the final history")
+                check(s["@time"] == fh["time"][b], f"{sp}: @time differs from its last history row")
+                sizes = np.diff(s["aggregates/particle_offset"])
+                nd = int(s["@n_doublings"])
+                check(int(sizes.sum()) == n0 * 2 ** nd, f"{sp}: {sizes.sum()} particles, expected N0 2^{nd}")
+                check(len(s["aggregates/position"]) == sizes.sum(), f"{sp}: positions do not match offsets")
+                check(fh["n_aggregates"][b] == len(sizes), f"{sp}: n_aggregates in the history differs")
+                # <P> * N_a = particles (relative rounding of the stored double, 1e-12 is generous)
+                check(abs(fh["mean_size"][b] * len(sizes) - sizes.sum()) <= 1e-12 * sizes.sum(),
+                      f"{sp}: mean_size * n_aggregates != particles")
+                check(fh["n_doublings"][b] == nd, f"{sp}: n_doublings differs from the history")
+            hist = open(os.path.join(rd, "history.csv")).read().splitlines()
+            check(len(hist) == cfg["events"] + 2, f"{rd}/history.csv has {len(hist)} lines")
+            last = dict(zip(hist[0].split(","), hist[-1].split(",")))
+            check(float(last["time_s"]) == fh["time"][-1] and float(last["mean_size"]) == fh["mean_size"][-1],
+                  f"{rd}/history.csv last row differs from the final snapshot")
+            for n in samples:
+                check(os.path.exists(os.path.join(rd, "morphology", f"e{n:07d}.csv")), f"{rd}: no morphology at {n}")
+            if cfg.get("keep_encounters"):
+                for b0, b1 in zip(bounds[:-1], bounds[1:]):
+                    kd = os.path.join(rd, "encounters", f"e{b0:07d}-e{b1:07d}")
+                    for e in range(b0, b1):
+                        for f in (f"ev{e:07d}.json", f"enc{e:07d}.h5", f"e{e + 1:07d}.h5"):
+                            check(os.path.exists(os.path.join(kd, f)), f"keep_encounters: missing {kd}/{f}")
+            else:
+                check(not os.path.exists(os.path.join(rd, "encounters")), f"{rd}: encounters kept although off")
+            cj = json.load(open(os.path.join(rd, "config.json")))
+            check(cj["population"] == pop and cj["seed"] == cfg["seed_base"] + 1000 * "AB".index(pop) + k,
+                  f"{rd}/config.json: population/seed")
+    # 4. Summary numbers finite and within physical bounds.
+    s = json.load(open(os.path.join(run, "summary.json")))
+    check(sorted(s["populations"]) == sorted(pops), "summary populations")
+    for pop, r in s["populations"].items():
+        def val(x, name):
+            check(x is not None and math.isfinite(x), f"summary {pop}.{name} = {x} is not finite")
+            return x
+        n_max = max(n0 * 2 ** d_ for d_ in r["n_doublings"])
+        mp = val(r["final_mean_size"]["mean"], "final_mean_size")
+        check(1 <= mp <= n_max, f"summary {pop}: <P> = {mp} outside [1, {n_max}]")
+        if nreal > 1:
+            check(val(r["final_mean_size"]["sd"], "final_mean_size.sd") >= 0, "sd < 0")
+        # d32 >= 2a (monomers); 1e-12 relative for rounding
+        check(val(r["final_d32_a"]["mean"], "final_d32_a") >= 2 * (1 - 1e-12), f"summary {pop}: d32 < 2a")
+        fr = val(r["final_monomer_plus_dimer_fraction"]["mean"], "monomer_plus_dimer")
+        check(0 <= fr <= 1, f"summary {pop}: monomer + dimer fraction {fr}")
+        check(r["events_simulated"] == [cfg["events"]] * nreal, f"summary {pop}: events {r['events_simulated']}")
+        f = r["fractal"]
+        df, kf = val(f["d_f"], "fractal.d_f"), val(f["k_f"], "fractal.k_f")
+        # A mass-size exponent lies between a straight chain (1) and a compact cluster (3); tiny
+        # samples of small aggregates scatter, so allow 0.2 on either side.
+        check(0.8 <= df <= 3.2 and kf > 0, f"summary {pop}: d_f = {df}, k_f = {kf}")
+        ci = f["ci95_over_aggregates"]["d_f"]
+        check(ci and ci["lo"] <= df <= ci["hi"], f"summary {pop}: d_f outside its own CI {ci}")
+        check(r["largest_size_bins"], f"summary {pop}: no size bins")
+        for b in r["largest_size_bins"]:
+            check(0 <= val(b["mean_coordination"], "mean_coordination") <= 12, f"{pop}: <n_c> outside [0, 12]")
+            if b["mean_theta_deg"] is not None:  # touching spheres: 60 <= theta <= 180 degrees
+                check(60 - 1e-6 <= b["mean_theta_deg"] <= 180 + 1e-6, f"{pop}: <theta> = {b['mean_theta_deg']}")
+        ar = r["aspect_ratio"]
+        if ar["count"]:
+            check(val(ar["mode"], "ar.mode") >= 1, f"{pop}: AR mode < 1")
+            check(0 <= val(ar["fraction_above_threshold"], "ar.fraction") <= 1, f"{pop}: AR fraction")
+        w = r["wall_time_s"]
+        check(all(x > 0 for x in w["per_realization"]), f"{pop}: wall time not positive")
+        check(w["segments_per_realization"] == [len(bounds) - 1] * nreal, f"{pop}: segments per realization")
+    print(f"  checked {run}: {len(files)} declared files, {len(bounds) - 1} segments x {len(pops) * nreal} chains")
+
+
+def load_cfg(name):
+    path = os.path.join(HERE, name)
+    cfg = yaml.safe_load(open(path))
+    cfg["_path"] = path
+    return cfg
+
+
+def t_e2e(c):
+    d = c.fresh("e2e")
+    cfg = load_cfg("tiny_ballistic.yaml")
+    t0 = time.time()
+    c.smk(d, cfg["_path"])
+    print(f"  tiny ballistic run: {time.time() - t0:.1f} s")
+    check_run(c, d, cfg)
+
+
+def t_e2e_dem(c):
+    # Probe the DEM on a real event: skip only while it says "not available yet".
+    d = c.fresh("e2e_dem")
+    cfgj = os.path.join(d, "probe.json")
+    json.dump({"config_version": 1, "population": "A", "seed": 1, "system": {"n0": 4},
+               "dem": {"model": "stokesian"}}, open(cfgj, "w"))
+    b = lambda t: os.path.join(c.bin, t)  # noqa: E731
+    s0, ev, out = (os.path.join(d, x) for x in ("s0.h5", "e0.json", "r0.h5"))
+    for cmd in ([b("population-update"), "--init", "--config", cfgj, "--out", s0],
+                [b("mc-schedule"), "--config", cfgj, "--snapshot", s0, "--out", ev]):
+        q = subprocess.run(cmd, capture_output=True, text=True)
+        check(q.returncode == 0, f"{cmd[0]}: {q.stderr}")
+    q = subprocess.run([b("dem-encounter"), "--config", cfgj, "--snapshot", s0, "--event", ev, "--out", out,
+                        "--model", "stokesian", "--quiet"], capture_output=True, text=True, timeout=1800)
+    if q.returncode != 0 and "not available yet" in q.stderr:
+        print(f"SKIPPED: the Stokesian DEM is not available yet (dem-encounter: {q.stderr.strip()}); "
+              "this test runs unchanged once it is")
+        return SKIP
+    check(q.returncode == 0, f"dem-encounter --model stokesian failed: {q.stderr}")
+    cfg = load_cfg("tiny_dem.yaml")
+    t0 = time.time()
+    c.smk(d, cfg["_path"], timeout=3600)
+    print(f"  tiny DEM run: {time.time() - t0:.1f} s")
+    check_run(c, d, cfg)
+    return 0
+
+
+# ---------------------------------------------------------------- resume
+def run_until(c, d, cfg, cond, sig, label):
+    """Start the workflow and send `sig` to its process group once cond() holds."""
+    cmd = c.smk_cmd(d, cfg["_path"], ["summary"])  # the figures are not needed to compare results
+    log = open(os.path.join(d, f"{label}.log"), "w")
+    p = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    t0 = time.time()
+    while not cond():
+        if p.poll() is not None:
+            raise Fail(f"{label}: the workflow ended (exit {p.returncode}) before the interruption point")
+        if time.time() - t0 > 300:
+            os.killpg(p.pid, signal.SIGKILL)
+            raise Fail(f"{label}: interruption point not reached in 300 s")
+        time.sleep(0.02)
+    # SIGINT to the whole process group is what Ctrl-C in a terminal does (snakemake, the
+    # job's shell, run_segment.py and the running tool all get it); SIGKILL to the group is a
+    # power cut (nothing can clean up).
+    os.killpg(p.pid, sig)
+    p.wait(timeout=120)
+    log.close()
+    print(f"  {label}: interrupted with {signal.Signals(sig).name} after {time.time() - t0:.1f} s")
+
+
+def intermediate_at_least(work, n):
+    def cond():
+        for f in glob.glob(os.path.join(work, "e*.h5")):
+            m = re.fullmatch(r"e(\d{7})\.h5", os.path.basename(f))
+            if m and int(m.group(1)) >= n:
+                return True
+        return False
+    return cond
+
+
+def t_resume(c):
+    cfg = load_cfg("tiny_resume.yaml")
+    base = c.fresh("resume")
+    ref, intr = os.path.join(base, "uninterrupted"), os.path.join(base, "interrupted")
+    t0 = time.time()
+    c.smk(ref, cfg["_path"], ["summary"])
+    print(f"  uninterrupted run: {time.time() - t0:.1f} s")
+    rd = os.path.join(intr, "results", cfg["run"], "A", "r0")
+    os.makedirs(intr)
+    # 1) Ctrl-C in the middle of the second segment (events 20 -> 40).
+    run_until(c, intr, cfg, intermediate_at_least(os.path.join(rd, "work", "e0000040"), 26), signal.SIGINT, "sigint")
+    done1 = {f: os.stat(f).st_mtime_ns for f in glob.glob(os.path.join(rd, "snapshots", "*.h5"))}
+    check(os.path.join(rd, "snapshots", "e0000020.h5") in done1, "segment 0 -> 20 was not finished before Ctrl-C")
+    check(not os.path.exists(os.path.join(rd, "snapshots", "e0000040.h5")), "interrupted segment left its output")
+    # 2) Restart, then a hard kill of everything in the middle of the third segment (40 -> 60).
+    run_until(c, intr, cfg, intermediate_at_least(os.path.join(rd, "work", "e0000060"), 47), signal.SIGKILL, "sigkill")
+    check(not os.path.exists(os.path.join(rd, "snapshots", "e0000060.h5")), "killed segment left its output")
+    done2 = {f: os.stat(f).st_mtime_ns for f in glob.glob(os.path.join(rd, "snapshots", "*.h5"))}
+    # 3) Restart after the hard kill: unlock, rerun the incomplete job.
+    c.smk(intr, cfg["_path"], ["--unlock"])
+    c.smk(intr, cfg["_path"], ["summary", "--rerun-incomplete"])
+    for f, m in list(done1.items()) + list(done2.items()):
+        check(os.stat(f).st_mtime_ns == m, f"{f} was recomputed after the restart")
+    prog = {int(os.path.basename(p)[1:8]): json.load(open(p)) for p in glob.glob(os.path.join(rd, "progress", "*.json"))}
+    check(prog[40]["resumed_from_event"] is not None and prog[40]["resumed_from_event"] >= 26,
+          f"segment 20 -> 40 did not resume from its intermediate snapshot: {prog[40]['resumed_from_event']}")
+    check(prog[60]["resumed_from_event"] is not None and prog[60]["resumed_from_event"] >= 47,
+          f"segment 40 -> 60 did not resume from its intermediate snapshot: {prog[60]['resumed_from_event']}")
+    # 4) Same result as the uninterrupted run: every snapshot, table and fit.
+    rr = os.path.join(ref, "results", cfg["run"])
+    ri = os.path.join(intr, "results", cfg["run"])
+    snaps = sorted(glob.glob(os.path.join(rr, "A", "r0", "snapshots", "*.h5")))
+    check(len(snaps) == len(expected_bounds(cfg)[0]), f"uninterrupted run has {len(snaps)} snapshots")
+    for sp in snaps:
+        other = sp.replace(rr, ri)
+        check(same_data(snapshot_data(sp), snapshot_data(other)), f"{other} differs from the uninterrupted run")
+    for rel in ["A/r0/history.csv"] + [os.path.relpath(p, rr) for p in glob.glob(os.path.join(rr, "A", "r0", "morphology", "*.csv"))]:
+        check(open(os.path.join(rr, rel)).read() == open(os.path.join(ri, rel)).read(), f"{rel} differs")
+    sa, sb = (json.load(open(os.path.join(x, "summary.json"))) for x in (rr, ri))
+    for s in (sa, sb):
+        s.pop("wall_time_s")
+        for r in s["populations"].values():
+            r.pop("wall_time_s")
+    check(sa == sb, "summary.json differs from the uninterrupted run (apart from wall times)")
+    fa, fb = (json.load(open(os.path.join(x, "A", "fractal_fit.json"))) for x in (rr, ri))
+    fa.pop("inputs", None), fb.pop("inputs", None)
+    check(fa == fb, "fractal_fit.json differs from the uninterrupted run")
+    # 5) Settings that do not change results do not trigger recomputation.
+    p = c.smk(intr, cfg["_path"], ["-n", "summary"], config=["keep_encounters=True", f"bin_dir={c.bin}/"])
+    check(not re.search(r"^segment\s+\d+", p.stdout, re.M), f"toggling keep_encounters reruns segments:\n{p.stdout[-2000:]}")
+    print(f"  resumed run equals the uninterrupted one ({len(snaps)} snapshots, history, tables, fit, summary)")
+
+
+TESTS = {"dryrun": t_dryrun, "lint": t_lint, "schema": t_schema, "e2e": t_e2e, "e2e-dem": t_e2e_dem,
+         "resume": t_resume}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("check", choices=sorted(TESTS))
+    ap.add_argument("--source", required=True, help="project source folder")
+    ap.add_argument("--bin", required=True, help="folder of the shearagg executables")
+    ap.add_argument("--work", required=True, help="scratch folder (emptied per check)")
+    a = ap.parse_args()
+    c = Ctx(a)
+    for t in ("mc-schedule", "dem-encounter", "population-update", "analyze-morphology", "fit-fractal"):
+        if not os.access(os.path.join(c.bin, t), os.X_OK):
+            print(f"test_workflow: {os.path.join(c.bin, t)} is missing (build the tools first)", file=sys.stderr)
+            return 1
+    t0 = time.time()
+    try:
+        rc = TESTS[a.check](c) or 0
+    except Fail as e:
+        print(f"FAIL ({a.check}): {e}", file=sys.stderr)
+        return 1
+    except subprocess.TimeoutExpired as e:
+        print(f"FAIL ({a.check}): timeout: {e}", file=sys.stderr)
+        return 1
+    if rc == 0:
+        print(f"PASS ({a.check}) in {time.time() - t0:.1f} s")
+    return rc
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,266 @@
+# Configuration, validation, seeds, segment plan and path helpers of the shearagg workflow.
+# docs/workflow.md describes every key; workflow/schemas/workflow.schema.yaml is the schema.
+import copy
+import json
+import os
+import shutil
+
+import yaml
+from snakemake.exceptions import WorkflowError
+from snakemake.logging import logger
+from snakemake.utils import validate, min_version
+
+min_version("7.21")
+
+WF_DIR = workflow.basedir
+SCRIPTS = os.path.join(WF_DIR, "scripts")
+SCHEMA = os.path.join(WF_DIR, "schemas", "workflow.schema.yaml")
+RUN_SCHEMA = os.path.join(WF_DIR, "schemas", "config.schema.json")
+DEFAULT_CONFIG = os.path.normpath(os.path.join(WF_DIR, "..", "config", "quick.yaml"))
+
+
+# The embedded default is config/quick.yaml, used only when no --configfile is given
+# (Snakemake would otherwise deep-merge quick.yaml under the user's file and leak its keys).
+if not workflow.overwrite_configfiles:
+
+    configfile: DEFAULT_CONFIG
+
+
+CONFIG_SOURCE = (
+    ", ".join(str(f) for f in workflow.overwrite_configfiles)
+    if workflow.overwrite_configfiles
+    else DEFAULT_CONFIG
+)
+
+
+def _config_error(key, message):
+    raise WorkflowError(
+        f"invalid workflow configuration ({CONFIG_SOURCE}): key '{key}': {message}"
+    )
+
+
+def _check_config():
+    """Validate config against workflow.schema.yaml (which $refs the tools' config.schema.json).
+
+    A first pass with jsonschema directly gives one clear message naming the key; then
+    snakemake.utils.validate validates again and fills in the schema defaults."""
+    import jsonschema
+
+    model = config.get("model")
+    if isinstance(model, dict):
+        for key in ("population", "seed"):
+            if key in model:
+                _config_error(
+                    f"model.{key}",
+                    "not allowed here: the workflow sets it per run "
+                    "(keys 'populations' and 'seed_base')",
+                )
+    with open(SCHEMA, encoding="utf-8") as f:
+        schema = yaml.safe_load(f)
+    resolver = jsonschema.RefResolver(
+        "file://" + os.path.abspath(SCHEMA),
+        schema,
+        handlers={"file": lambda uri: json.load(open(uri[len("file://"):], encoding="utf-8"))},
+    )
+    validator = jsonschema.Draft7Validator(schema, resolver=resolver)
+    error = jsonschema.exceptions.best_match(validator.iter_errors(json.loads(json.dumps(config))))
+    if error is not None:
+        key = ".".join(str(p) for p in error.absolute_path) or "(top level)"
+        _config_error(key, error.message)
+    validate(config, SCHEMA)  # the Snakemake validation; fills in the workflow's defaults
+    # Snakemake's default filling stops at the $ref (jsonschema switches to a plain validator
+    # for a referenced document with its own $schema): fill the run config's defaults here, so
+    # every config.json records every parameter. population and seed are set per run.
+    with open(RUN_SCHEMA, encoding="utf-8") as f:
+        _fill_defaults(json.load(f), config["model"])
+    config["model"].pop("population", None)
+    config["model"].pop("seed", None)
+
+
+def _fill_defaults(schema, instance):
+    for key, sub in schema.get("properties", {}).items():
+        if key not in instance and "default" in sub:
+            instance[key] = copy.deepcopy(sub["default"])
+        if isinstance(instance.get(key), dict) and "properties" in sub:
+            _fill_defaults(sub, instance[key])
+
+
+_check_config()
+
+RUN = config["run"]
+RUN_DIR = os.path.join(config["results_dir"], RUN)
+POPS = list(config["populations"])
+NREAL = int(config["realizations"])
+REALS = list(range(NREAL))
+EVENTS = int(config["events"])
+SEG = int(config["segment_events"])
+AN = config["analysis"]
+RES = config["resources"]
+PY = config["python"]
+BIN_DIR = os.path.abspath(config["bin_dir"]) if config["bin_dir"] else None
+
+
+# Settings that do not change any result reach the jobs through the environment, not
+# through params (Snakemake reruns a job whose params change): where the executables and
+# scripts are, which Python runs the scripts, whether per-event files are kept, and the
+# run length shown in progress messages. Cluster jobs re-read this Snakefile, so they get
+# the same environment.
+if BIN_DIR:
+    os.environ["PATH"] = BIN_DIR + os.pathsep + os.environ.get("PATH", "")
+os.environ["SHEARAGG_PYTHON"] = PY
+os.environ["SHEARAGG_SCRIPTS"] = SCRIPTS
+_KEEP = "1" if config["keep_encounters"] else "0"
+os.environ["SHEARAGG_KEEP_ENCOUNTERS"] = _KEEP
+os.environ["SHEARAGG_TOTAL_EVENTS"] = str(EVENTS)
+
+
+envvars:
+    "PATH",
+    "SHEARAGG_PYTHON",
+    "SHEARAGG_SCRIPTS",
+    "SHEARAGG_KEEP_ENCOUNTERS",
+    "SHEARAGG_TOTAL_EVENTS",
+
+
+if BIN_DIR and not os.path.isdir(BIN_DIR):
+    logger.warning(f"shearagg: bin_dir {BIN_DIR} does not exist (yet); jobs will fail until it is built")
+
+
+def seed_of(pop, k):
+    """Deterministic seed of realization k of population pop (docs/workflow.md)."""
+    return int(config["seed_base"]) + 1000 * ["A", "B"].index(pop) + int(k)
+
+
+def run_config_doc(pop, k):
+    """The run configuration of one (population, realization): model + population + seed."""
+    doc = copy.deepcopy(config["model"])
+    doc["population"] = pop
+    doc["seed"] = seed_of(pop, k)
+    return doc
+
+
+# ------------------------------------------------------------------ segment plan
+def _final_or(value):
+    return EVENTS if value is None or value > EVENTS else int(value)
+
+
+AR_EVENT = _final_or(AN["ar_event"])
+SAMPLE_EVENTS = sorted(
+    set(range(AN["sample_every"], EVENTS + 1, AN["sample_every"])) | {EVENTS, AR_EVENT}
+)
+if AN["fractal_every"] % AN["sample_every"] != 0:
+    _config_error(
+        "analysis.fractal_every",
+        f"{AN['fractal_every']} must be a multiple of analysis.sample_every ({AN['sample_every']})",
+    )
+FRACTAL_EVENTS = list(range(AN["fractal_every"], EVENTS + 1, AN["fractal_every"]))
+FRACTAL_EVERY = AN["fractal_every"]
+if not FRACTAL_EVENTS:  # fewer events than fractal_every: fit the last snapshot only
+    FRACTAL_EVENTS, FRACTAL_EVERY = [EVENTS], 0
+BOUNDS = sorted(set(range(0, EVENTS + 1, SEG)) | {EVENTS} | set(SAMPLE_EVENTS))
+PREV = {b: a for a, b in zip(BOUNDS[:-1], BOUNDS[1:])}
+if len(PREV) > config["max_segments"]:
+    _config_error(
+        "segment_events",
+        f"{len(PREV)} segments per realization exceed max_segments = {config['max_segments']} "
+        "(Snakemake 7.21 overflows its recursion on chains of ~480 dependent jobs); "
+        "raise segment_events",
+    )
+
+FIGURES = [
+    "fig1_mean_size",
+    "fig2_monomer_dimer_fractions",
+    "fig3_sauter_diameter",
+    "fig4_aggregate_pictures",
+    "fig5_coordination",
+    "fig6_trimer_angle",
+    "fig7_aspect_ratio",
+    "fig8_mass_size",
+]
+
+
+# ------------------------------------------------------------------ paths
+def ev_tag(n):
+    return f"{int(n):07d}"
+
+
+def rdir(pop, k):
+    return os.path.join(RUN_DIR, pop, f"r{k}")
+
+
+def snapshot(pop, k, n):
+    return os.path.join(rdir(pop, k), "snapshots", f"e{ev_tag(n)}.h5")
+
+
+def progress_file(pop, k, n):
+    return os.path.join(rdir(pop, k), "progress", f"e{ev_tag(n)}.json")
+
+
+def morph_csv(pop, k, n):
+    return os.path.join(rdir(pop, k), "morphology", f"e{ev_tag(n)}.csv")
+
+
+def morph_stats(pop, k, n):
+    return os.path.join(rdir(pop, k), "morphology", f"e{ev_tag(n)}.stats.json")
+
+
+def all_runs():
+    return [(p, k) for p in POPS for k in REALS]
+
+
+def logfile(name):
+    return os.path.join(RUN_DIR, "logs", name)
+
+
+def segment_start(wildcards):
+    end = int(wildcards.end)
+    if end not in PREV:
+        raise WorkflowError(
+            f"{snapshot(wildcards.population, wildcards.k, end)}: event {end} is not a segment boundary "
+            f"of run '{RUN}' (boundaries: {BOUNDS[:5]} ... {BOUNDS[-1]})"
+        )
+    return PREV[end]
+
+
+def segment_runtime(wildcards):
+    n = int(wildcards.end) - segment_start(wildcards)
+    return int(5 + n * RES["segment_minutes_per_event"])
+
+
+# ------------------------------------------------------------------ inputs of figures, summary, report
+def _histories(w=None):
+    return [os.path.join(rdir(p, k), "history.csv") for p, k in all_runs()]
+
+
+def _morph_at(n):
+    return [morph_csv(p, k, n) for p, k in all_runs()]
+
+
+def figure_inputs(w):
+    f = w.fig
+    if f in ("fig1_mean_size", "fig2_monomer_dimer_fractions", "fig3_sauter_diameter"):
+        return {"histories": _histories()}
+    if f == "fig4_aggregate_pictures":
+        return {"morph": _morph_at(EVENTS), "snapshots": [snapshot(p, k, EVENTS) for p, k in all_runs()]}
+    if f in ("fig5_coordination", "fig6_trimer_angle"):
+        return {"morph": _morph_at(EVENTS)}
+    if f == "fig7_aspect_ratio":
+        return {"morph": _morph_at(AR_EVENT)}
+    if f == "fig8_mass_size":
+        return {
+            "morph": [m for n in FRACTAL_EVENTS for m in _morph_at(n)],
+            "fits": [os.path.join(RUN_DIR, p, "fractal_fit.json") for p in POPS],
+        }
+    raise WorkflowError(f"unknown figure '{f}' (known: {', '.join(FIGURES)})")
+
+
+def _flag(w, input, name):
+    files = figure_inputs(w).get(name, [])
+    return f"--{name} " + " ".join(f"'{x}'" for x in files) if files else ""
+
+
+import snakemake as _snakemake_module
+
+
+def _progress_all(w=None):
+    return [progress_file(p, k, b) for p, k in all_runs() for b in BOUNDS[1:]]

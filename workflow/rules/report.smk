@@ -1,0 +1,81 @@
+# summary.json, the resolved workflow config and the self-contained HTML report.
+
+rule workflow_config:
+    output:
+        os.path.join(RUN_DIR, "workflow_config.yaml"),
+    params:
+        text=yaml.safe_dump(json.loads(json.dumps(config)), sort_keys=False),
+    log:
+        logfile("workflow_config.log"),
+    message:
+        "Recording the resolved workflow configuration of run {RUN}"
+    threads: 1
+    resources:
+        mem_mb=200,
+        runtime=5,
+    conda:
+        "../envs/shearagg.yaml"
+    shell:
+        "\"$SHEARAGG_PYTHON\" \"$SHEARAGG_SCRIPTS/write_text.py\" {output:q} {params.text:q} > {log:q} 2>&1"
+
+
+rule summary:
+    input:
+        histories=_histories(),
+        snapshots=[snapshot(p, k, EVENTS) for p, k in all_runs()],
+        final_morph=_morph_at(EVENTS),
+        ar_morph=_morph_at(AR_EVENT),
+        fits=[os.path.join(RUN_DIR, p, "fractal_fit.json") for p in POPS],
+        progress=_progress_all(),
+    output:
+        os.path.join(RUN_DIR, "summary.json"),
+    params:
+        opts=(
+            f"--run {RUN} --final-event {EVENTS} --ar-event {AR_EVENT} "
+            f"--ar-min-size {AN['ar_min_size']} --ar-bin-width {AN['ar_bin_width']} "
+            f"--ar-threshold {AN['ar_threshold']}"
+        ),
+    log:
+        logfile("summary.log"),
+    message:
+        "Headline numbers of run {RUN} -> {output}"
+    threads: 1
+    resources:
+        mem_mb=RES["analysis_mem_mb"],
+        runtime=RES["analysis_runtime_min"],
+    conda:
+        "../envs/shearagg.yaml"
+    shell:
+        "\"$SHEARAGG_PYTHON\" \"$SHEARAGG_SCRIPTS/summary.py\" --out {output:q} {params.opts} "
+        "--histories {input.histories:q} --snapshots {input.snapshots:q} "
+        "--final-morph {input.final_morph:q} --ar-morph {input.ar_morph:q} "
+        "--fits {input.fits:q} --progress {input.progress:q} > {log:q} 2>&1"
+
+
+rule report:
+    input:
+        summary=os.path.join(RUN_DIR, "summary.json"),
+        config=os.path.join(RUN_DIR, "workflow_config.yaml"),
+        run_configs=[os.path.join(rdir(p, k), "config.json") for p, k in all_runs()],
+        progress=_progress_all(),
+        figures=[os.path.join(RUN_DIR, "figures", f"{f}.png") for f in FIGURES],
+    output:
+        os.path.join(RUN_DIR, "report.html"),
+    params:
+        run=RUN,
+        smk=_snakemake_module.__version__,
+    log:
+        logfile("report.log"),
+    message:
+        "Self-contained HTML report of run {RUN} -> {output}"
+    threads: 1
+    resources:
+        mem_mb=RES["analysis_mem_mb"],
+        runtime=RES["analysis_runtime_min"],
+    conda:
+        "../envs/shearagg.yaml"
+    shell:
+        "\"$SHEARAGG_PYTHON\" \"$SHEARAGG_SCRIPTS/report.py\" --out {output:q} --run {params.run} --summary {input.summary:q} "
+        "--workflow-config {input.config:q} --run-configs {input.run_configs:q} "
+        "--progress {input.progress:q} --figures {input.figures:q} "
+        "--snakemake-version {params.smk} > {log:q} 2>&1"

@@ -1,0 +1,164 @@
+$schema: "http://json-schema.org/draft-07/schema#"
+title: shearagg workflow configuration
+description: >
+  Configuration of the Snakemake workflow (config/quick.yaml, config/reference.yaml).
+  The `model` section is a run-configuration document (workflow/schemas/config.schema.json,
+  the schema the C++ tools embed) without `population` and `seed`: the workflow fills those
+  in per (population, realization) and writes results/<run>/<pop>/r<k>/config.json.
+  Units are SI. docs/workflow.md explains every key.
+type: object
+additionalProperties: false
+required: [run, model]
+properties:
+  run:
+    type: string
+    pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"
+    description: Name of the run; every output goes under <results_dir>/<run>/.
+  results_dir:
+    type: string
+    default: results
+    description: Folder (relative to the working directory) that holds the runs.
+  bin_dir:
+    type: [string, "null"]
+    default: null
+    description: >
+      Folder with the shearagg executables (mc-schedule, dem-encounter, population-update,
+      analyze-morphology, fit-fractal). null = take them from PATH.
+  python:
+    type: string
+    default: /usr/bin/python3
+    description: Python interpreter with numpy, h5py, matplotlib, scipy, yaml (Debian's).
+  populations:
+    type: array
+    items: {type: string, enum: [A, B]}
+    minItems: 1
+    uniqueItems: true
+    default: [A, B]
+    description: Populations to simulate (A = central forces, B = with bond springs).
+  realizations:
+    type: integer
+    minimum: 1
+    maximum: 100
+    default: 3
+    description: Independent realizations per population.
+  seed_base:
+    type: integer
+    minimum: 0
+    maximum: 9000000000000000
+    default: 20240
+    description: >
+      Seeds are seed_base + 1000 * p + k, p = 0 for population A and 1 for B, k = 0, 1, ...
+      the realization index (deterministic; see docs/workflow.md).
+  events:
+    type: integer
+    minimum: 1
+    maximum: 10000000
+    description: Encounter events simulated per realization.
+  segment_events:
+    type: integer
+    minimum: 1
+    default: 50
+    description: >
+      Events per segment job (one job runs this many mc-schedule -> dem-encounter ->
+      population-update cycles and leaves a snapshot). Segment boundaries are the multiples
+      of segment_events plus every sampling event and the last event.
+  keep_encounters:
+    type: boolean
+    default: false
+    description: >
+      Keep the per-event files (event JSON, encounter HDF5, intermediate snapshots, DEM log)
+      of every segment under <pop>/r<k>/encounters/ (for debugging). false = delete them once
+      the segment's snapshot is written.
+  max_segments:
+    type: integer
+    minimum: 1
+    maximum: 400
+    default: 200
+    description: >
+      Upper limit on segments per realization: a chain of dependent jobs longer than about
+      480 overflows Snakemake 7.21's recursion, so the workflow refuses configs beyond this.
+  analysis:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      sample_every:
+        type: integer
+        minimum: 1
+        default: 100
+        description: Per-aggregate morphology tables are made every this many events (and at the end).
+      ar_event:
+        type: [integer, "null"]
+        minimum: 1
+        default: 600
+        description: Event count at which the AR distribution is sampled (figure 7); null or beyond `events` = the last event.
+      ar_min_size:
+        type: integer
+        minimum: 1
+        default: 5
+        description: AR distribution over aggregates with P >= this.
+      ar_bin_width:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.25
+        description: Bin width of the AR histogram (figure 7, summary mode).
+      ar_threshold:
+        type: number
+        minimum: 1
+        default: 2.5
+        description: The summary reports the fraction of aggregates with AR above this.
+      fractal_min_size:
+        type: integer
+        minimum: 2
+        default: 8
+        description: E28 is fitted on aggregates with P >= this.
+      fractal_every:
+        type: integer
+        minimum: 1
+        default: 100
+        description: E28 is fitted on the snapshots every this many events (must be a multiple of sample_every).
+      fractal_bootstrap:
+        type: integer
+        minimum: 10
+        default: 2000
+        description: Bootstrap replicates of the E28 confidence intervals.
+      plot_every:
+        type: integer
+        minimum: 1
+        default: 10
+        description: Figures 1-3 show a point every this many events.
+      render_sizes:
+        type: integer
+        minimum: 1
+        maximum: 6
+        default: 3
+        description: Number of size classes pictured in figure 4 (one aggregate per population each).
+  resources:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: Declared resources (cluster scheduling; the local run only uses threads).
+    properties:
+      segment_minutes_per_event:
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0
+        description: Runtime requested per event of a segment (minutes); a segment asks for events * this + 5.
+      segment_mem_mb:
+        type: integer
+        minimum: 100
+        default: 2000
+      analysis_mem_mb:
+        type: integer
+        minimum: 100
+        default: 2000
+      analysis_runtime_min:
+        type: integer
+        minimum: 1
+        default: 30
+  model:
+    description: >
+      A run configuration without population and seed, validated against
+      workflow/schemas/config.schema.json (the tools' own schema; its defaults are filled in).
+      The Snakefile rejects `population` and `seed` here before validating (they are set per run).
+    $ref: "config.schema.json"

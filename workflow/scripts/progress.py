@@ -1,0 +1,64 @@
+#!/usr/bin/env python3
+"""Show the progress of a workflow run: per realization, events done, simulated time,
+largest aggregate, segments done and wall time, plus the segment that is running now.
+
+Usage: /usr/bin/python3 workflow/scripts/progress.py results/quick   (repeat, or use `watch -n 10 ...`)
+Reads only finished segment records (<pop>/r<k>/progress/*.json) and the running segments'
+logs (logs/segment/*.log), so it is safe to call while the workflow runs.
+"""
+import glob
+import json
+import os
+import sys
+
+
+def last_line(path):
+    try:
+        with open(path, encoding="utf-8", errors="replace") as f:
+            lines = [ln.strip() for ln in f if ln.strip()]
+        return lines[-1] if lines else ""
+    except OSError:
+        return ""
+
+
+def main(argv):
+    if len(argv) != 2 or not os.path.isdir(argv[1]):
+        print(__doc__.strip(), file=sys.stderr)
+        return 2
+    run_dir = argv[1]
+    rows = []
+    for rd in sorted(glob.glob(os.path.join(run_dir, "[AB]", "r*"))):
+        pop, real = rd.split(os.sep)[-2], rd.split(os.sep)[-1]
+        recs = []
+        for p in glob.glob(os.path.join(rd, "progress", "e*.json")):
+            try:
+                with open(p, encoding="utf-8") as f:
+                    recs.append(json.load(f))
+            except (OSError, ValueError):
+                pass
+        recs.sort(key=lambda r: r["end"])
+        last = recs[-1] if recs else None
+        running = ""
+        for work in glob.glob(os.path.join(rd, "work", "e*")):
+            log = os.path.join(run_dir, "logs", "segment", f"{pop}_{real}_{os.path.basename(work)}.log")
+            running = last_line(log)
+        rows.append((pop, real, last, len(recs), sum(r["wall_s"] for r in recs), running))
+    if not rows:
+        print(f"{run_dir}: no realization started yet")
+        return 0
+    print(f"{'pop':3} {'real':4} {'events':>13} {'gammadot*t':>11} {'t (s)':>9} {'largest P':>9} "
+          f"{'N_a':>5} {'<P>':>6} {'segments':>8} {'wall (s)':>9}")
+    for pop, real, last, nseg, wall, running in rows:
+        if last:
+            print(f"{pop:3} {real:4} {last['end']:>6}/{last['total_events']:<6} {last['gammadot_t']:>11.5g} "
+                  f"{last['time_s']:>9.4g} {last['largest_P']:>9} {last['n_aggregates']:>5} {last['mean_P']:>6.3g} "
+                  f"{nseg:>8} {wall:>9.1f}")
+        else:
+            print(f"{pop:3} {real:4} {'0':>6}/{'?':<6} (no segment finished yet)")
+        if running:
+            print(f"         running: {running}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,268 @@
+#!/usr/bin/env python3
+"""Run one segment of the Monte Carlo chain: events [start, end) of one realization.
+
+Every event is three calls of the shearagg executables (MODEL.md section 2 and 5):
+    mc-schedule       --config C --snapshot S_n --out work/ev_n.json
+    dem-encounter     --config C --snapshot S_n --event ev_n.json --out work/enc_n.h5
+    population-update --config C --snapshot S_n --event ev_n.json --encounter enc_n.h5 --out work/e_{n+1}.h5
+Every file is written atomically by the tools (temp + rename), so an intermediate
+snapshot in work/ is always complete: a segment that was interrupted resumes from
+its last intermediate snapshot (after checking that it continues the segment's start
+snapshot with the same configuration). The random stream of event n depends only on
+(seed, n), so a resumed segment gives exactly the uninterrupted result.
+
+On success the last snapshot is moved onto --out and a progress record (JSON) is
+written; the per-event files are moved to --keep-dir (if given) or deleted. On
+failure everything in work/ is kept for debugging.
+"""
+import argparse
+import glob
+import hashlib
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from collections import Counter
+from datetime import datetime, timezone
+
+from wfutil import WorkflowScriptError, atomic_path, read_snapshot, write_json
+
+PROG = "run_segment"
+
+
+def now_iso():
+    return datetime.now(timezone.utc).isoformat(timespec="seconds")
+
+
+class Segment:
+    def __init__(self, a):
+        self.a = a
+        self.log = open(a.log, "a", encoding="utf-8")
+        self.bin = a.bin_dir
+
+    def say(self, msg, console=False):
+        line = f"[{now_iso()}] {msg}"
+        self.log.write(line + "\n")
+        self.log.flush()
+        if console:
+            print(f"shearagg {self.a.label}: {msg}", flush=True)
+
+    def tool(self, name):
+        return os.path.join(self.bin, name) if self.bin else name
+
+    def run(self, name, args, event, stderr_path=None):
+        cmd = [self.tool(name)] + args
+        t0 = time.monotonic()
+        try:
+            if stderr_path:
+                with open(stderr_path, "w", encoding="utf-8") as err:
+                    p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=err, text=True)
+                with open(stderr_path, encoding="utf-8", errors="replace") as err:
+                    errtext = err.read()
+            else:
+                p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                errtext = p.stderr
+        except FileNotFoundError:
+            raise WorkflowScriptError(
+                f"cannot run {cmd[0]}: not found (set bin_dir in the workflow config to the folder "
+                "of the shearagg executables, e.g. build/tools)") from None
+        if p.returncode != 0:
+            tail = errtext.strip().splitlines()[-5:]
+            raise WorkflowScriptError(
+                f"{name} failed at event {event} with exit code {p.returncode}: " + " | ".join(tail)
+                + f" (command: {' '.join(cmd)}; per-event files kept in {self.a.work})")
+        return time.monotonic() - t0
+
+    # -- resume ---------------------------------------------------------------
+    def start_state(self):
+        """(event, path) to continue from: the start snapshot or a valid intermediate one."""
+        a = self.a
+        start = read_snapshot(a.snapshot)
+        if int(start["attrs"]["next_event"]) != a.start:
+            raise WorkflowScriptError(
+                f"{a.snapshot}: attribute next_event = {start['attrs']['next_event']}, expected {a.start}")
+        self.digest = start["attrs"]["config_digest"]
+        self.n0 = int(start["attrs"]["n0"])
+        marker = os.path.join(a.work, "segment.json")
+        ident = {"start": a.start, "end": a.end, "start_snapshot_sha256": sha256(a.snapshot),
+                 "config_sha256": sha256(a.config)}
+        if os.path.isdir(a.work):
+            try:
+                with open(marker, encoding="utf-8") as f:
+                    same = json.load(f) == ident
+            except (OSError, ValueError):
+                same = False
+            if not same:
+                self.say(f"discarding {a.work}: it belongs to another start snapshot or configuration")
+                shutil.rmtree(a.work)
+        os.makedirs(a.work, exist_ok=True)
+        for tmp in glob.glob(os.path.join(a.work, ".*.tmp*")):  # a killed tool's temporary file
+            os.remove(tmp)
+        write_json(marker, ident)
+        best = (a.start, a.snapshot)
+        t_start = list(start["history"]["time"])
+        for path in glob.glob(os.path.join(a.work, "e*.h5")):
+            m = re.fullmatch(r"e(\d+)\.h5", os.path.basename(path))
+            if not m:
+                continue
+            n = int(m.group(1))
+            if not (a.start < n <= a.end) or n <= best[0]:
+                continue
+            try:
+                s = read_snapshot(path)
+            except WorkflowScriptError as e:
+                self.say(f"ignoring {path}: {e}")
+                continue
+            ok = (int(s["attrs"]["next_event"]) == n and s["attrs"]["config_digest"] == self.digest
+                  and list(s["history"]["time"][: len(t_start)]) == t_start)
+            if ok:
+                best = (n, path)
+            else:
+                self.say(f"ignoring {path}: it does not continue {a.snapshot}")
+        return best
+
+    # -- main loop ------------------------------------------------------------
+    def main(self):
+        a = self.a
+        t0 = time.monotonic()
+        started = now_iso()
+        n, cur = self.start_state()
+        resumed = n if n != a.start else None
+        self.say(f"segment events {a.start} -> {a.end} (of {a.total}); "
+                 + (f"resuming from intermediate snapshot at event {n}" if resumed else "starting"),
+                 console=bool(resumed))
+        keep = bool(a.keep_dir)
+        outcomes = Counter()
+        dem_wall = 0.0
+        while n < a.end:
+            ev = os.path.join(a.work, f"ev{n:07d}.json")
+            enc = os.path.join(a.work, f"enc{n:07d}.h5")
+            demlog = os.path.join(a.work, f"dem{n:07d}.log")
+            nxt = os.path.join(a.work, f"e{n + 1:07d}.h5")
+            self.run("mc-schedule", ["--config", a.config, "--snapshot", cur, "--out", ev], n)
+            dt = self.run("dem-encounter", ["--config", a.config, "--snapshot", cur, "--event", ev,
+                                            "--out", enc], n, stderr_path=demlog)
+            dem_wall += dt
+            self.run("population-update", ["--config", a.config, "--snapshot", cur, "--event", ev,
+                                           "--encounter", enc, "--out", nxt], n)
+            s = read_snapshot(nxt)
+            outcome = s["history"]["outcome"][-1]
+            outcomes[outcome] += 1
+            self.say(f"event {n}: {outcome}, N_a = {len(s['sizes'])}, largest P = {int(s['sizes'].max())}, "
+                     f"gammadot*t = {s['attrs']['time'] * s['attrs']['shear_rate']:.6g}, DEM {dt:.2f} s")
+            if not keep:
+                for p in (ev, enc, demlog):
+                    os.remove(p)
+                if cur != a.snapshot:
+                    os.remove(cur)
+            cur, n = nxt, n + 1
+        final = read_snapshot(cur)
+        self.check(final)
+        nd = int(final["attrs"]["n_doublings"])
+        sizes = final["sizes"]
+        wall = time.monotonic() - t0
+        gt = final["attrs"]["time"] * final["attrs"]["shear_rate"]
+        record = {
+            "run": a.label, "start": a.start, "end": a.end, "total_events": a.total,
+            "resumed_from_event": resumed, "events_this_attempt": a.end - (resumed or a.start),
+            "time_s": final["attrs"]["time"], "gammadot_t": gt,
+            "n_aggregates": int(len(sizes)), "largest_P": int(sizes.max()),
+            "mean_P": float(sizes.mean()), "n_particles": int(sizes.sum()), "n_doublings": nd,
+            "outcomes": dict(outcomes), "wall_s": wall, "dem_wall_s": dem_wall,
+            "started": started, "finished": now_iso(), "seed": int(final["attrs"]["seed"]),
+            "population": final["attrs"]["population"],
+        }
+        write_json(a.progress, record)
+        if cur == a.snapshot:  # empty segment cannot happen (start < end), but stay safe
+            raise WorkflowScriptError("empty segment")
+        # Copy (temp + rename) rather than move: if this process dies before the work
+        # folder is cleaned, a restart still finds the segment's last snapshot in work/.
+        with atomic_path(a.out) as tmp:
+            shutil.copyfile(cur, tmp)
+        if keep:
+            if os.path.isdir(a.keep_dir):
+                shutil.rmtree(a.keep_dir)
+            os.makedirs(os.path.dirname(a.keep_dir), exist_ok=True)
+            os.replace(a.work, a.keep_dir)
+        else:
+            shutil.rmtree(a.work)
+        try:
+            os.rmdir(os.path.dirname(os.path.abspath(a.work)))  # the realization's work/ if now empty
+        except OSError:
+            pass
+        self.say(f"events {a.end}/{a.total} done, gammadot*t = {gt:.6g} (t = {final['attrs']['time']:.6g} s), "
+                 f"largest aggregate P = {int(sizes.max())}, N_a = {len(sizes)}, <P> = {sizes.mean():.3g}, "
+                 f"doublings {nd}, segment wall {wall:.1f} s", console=True)
+
+    def check(self, s):
+        a = self.a
+        if int(s["attrs"]["next_event"]) != a.end:
+            raise WorkflowScriptError(f"final snapshot has next_event {s['attrs']['next_event']}, expected {a.end}")
+        expected = self.n0 * 2 ** int(s["attrs"]["n_doublings"])
+        if int(s["sizes"].sum()) != expected:
+            raise WorkflowScriptError(
+                f"particle count {int(s['sizes'].sum())} != N0 * 2^doublings = {expected}")
+        if int(s["history"]["event_index"][-1]) != a.end - 1:
+            raise WorkflowScriptError("the last history row is not event end - 1")
+
+
+def sha256(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--bin-dir", default="", help="folder of the shearagg executables (default: PATH)")
+    ap.add_argument("--config", required=True, help="run configuration (JSON)")
+    ap.add_argument("--snapshot", required=True, help="snapshot at event --start")
+    ap.add_argument("--start", type=int, required=True)
+    ap.add_argument("--end", type=int, required=True)
+    ap.add_argument("--out", required=True, help="snapshot at event --end to write (<rdir>/snapshots/e<end>.h5)")
+    ap.add_argument("--progress", required=True, help="progress record (JSON) to write")
+    ap.add_argument("--log", required=True)
+    ap.add_argument("--work", default=None, help="folder for the per-event files (default <rdir>/work/e<end>)")
+    ap.add_argument("--keep-dir", default=None,
+                    help="move the per-event files here on success (default: <rdir>/encounters/e<start>-e<end> "
+                         "if SHEARAGG_KEEP_ENCOUNTERS=1, else delete them)")
+    ap.add_argument("--total", type=int, default=None, help="events of the whole run (progress only; "
+                    "default SHEARAGG_TOTAL_EVENTS)")
+    ap.add_argument("--label", default=None, help="run label for messages (default '<run> <pop> r<k>' from the path)")
+    a = ap.parse_args()
+    rd = os.path.dirname(os.path.dirname(os.path.abspath(a.out)))
+    if a.work is None:
+        a.work = os.path.join(rd, "work", f"e{a.end:07d}")
+    if a.keep_dir is None:
+        keep = os.environ.get("SHEARAGG_KEEP_ENCOUNTERS", "0") == "1"
+        a.keep_dir = os.path.join(rd, "encounters", f"e{a.start:07d}-e{a.end:07d}") if keep else ""
+    if a.total is None:
+        a.total = int(os.environ.get("SHEARAGG_TOTAL_EVENTS", a.end))
+    if a.label is None:
+        parts = rd.split(os.sep)
+        a.label = " ".join(parts[-3:]) if len(parts) >= 3 else rd
+    if not 0 <= a.start < a.end:
+        print(f"{PROG}: --start {a.start} must be >= 0 and < --end {a.end}", file=sys.stderr)
+        return 2
+    os.makedirs(os.path.dirname(os.path.abspath(a.log)), exist_ok=True)
+    seg = Segment(a)
+    try:
+        seg.main()
+    except WorkflowScriptError as e:
+        seg.say(f"FAILED: {e}")
+        print(f"{PROG}: {a.label} events {a.start}-{a.end}: {e}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        seg.say(f"interrupted; {a.work} is kept, a restart resumes from its last snapshot")
+        print(f"{PROG}: {a.label} events {a.start}-{a.end}: interrupted", file=sys.stderr)
+        return 130
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,113 @@
+"""Reading the workflow's tables and the statistics over realizations (figures, summary)."""
+import csv
+import math
+import re
+
+import numpy as np
+
+from wfutil import WorkflowScriptError
+
+RUN_RE = re.compile(r"(?:^|/)(?P<pop>[AB])/r(?P<k>\d+)/")
+EVENT_RE = re.compile(r"e(?P<n>\d{7})(?:\.csv|\.stats\.json|\.h5|\.json)$")
+
+
+def run_of(path):
+    """(population, realization index) from a path .../<pop>/r<k>/..."""
+    m = RUN_RE.search(path.replace("\\", "/"))
+    if not m:
+        raise WorkflowScriptError(f"{path}: cannot tell population and realization from the path (.../<pop>/r<k>/...)")
+    return m.group("pop"), int(m.group("k"))
+
+
+def event_of(path):
+    m = EVENT_RE.search(path)
+    if not m:
+        raise WorkflowScriptError(f"{path}: cannot tell the event count from the file name (e<7 digits>)")
+    return int(m.group("n"))
+
+
+def read_csv(path, numeric=True):
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        raise WorkflowScriptError(f"{path}: cannot read: {e}") from None
+    if not rows:
+        raise WorkflowScriptError(f"{path}: empty table")
+    cols = {}
+    for key in rows[0]:
+        vals = [r[key] for r in rows]
+        if numeric:
+            try:
+                vals = np.array([float(v) if v != "" else math.nan for v in vals])
+            except ValueError:
+                pass
+        cols[key] = vals
+    return cols
+
+
+def load_histories(paths):
+    """{pop: {k: columns}} of the history CSVs."""
+    out = {}
+    for p in paths:
+        pop, k = run_of(p)
+        out.setdefault(pop, {})[k] = read_csv(p)
+    return out
+
+
+def load_morph(paths):
+    """{pop: {k: {event: columns}}} of the per-aggregate morphology CSVs."""
+    out = {}
+    for p in paths:
+        pop, k = run_of(p)
+        out.setdefault(pop, {}).setdefault(k, {})[event_of(p)] = read_csv(p)
+    return out
+
+
+def sd(values, axis=0):
+    """Sample standard deviation over realizations (ddof = 1); NaN for a single one."""
+    values = np.asarray(values, dtype=float)
+    if values.shape[axis] < 2:
+        return np.full(np.delete(values.shape, axis), math.nan)
+    return values.std(axis=axis, ddof=1)
+
+
+def ensemble_curve(hists, column, every, scale=1.0):
+    """Mean and sd over realizations, aligned by event index, every `every` events.
+
+    Returns events_done, mean gammadot*t, sd gammadot*t, mean column, sd column."""
+    ks = sorted(hists)
+    n_common = min(len(hists[k]["events_done"]) for k in ks)
+    events = hists[ks[0]]["events_done"][:n_common].astype(int)
+    for k in ks:
+        if not np.array_equal(hists[k]["events_done"][:n_common].astype(int), events):
+            raise WorkflowScriptError(f"realization {k}: history event indices differ from realization {ks[0]}")
+    sel = np.nonzero(events % every == 0)[0]
+    if sel.size == 0 or sel[-1] != n_common - 1:
+        sel = np.append(sel, n_common - 1)  # always show the last state
+    t = np.array([hists[k]["gammadot_t"][sel] for k in ks])
+    y = np.array([hists[k][column][sel] for k in ks]) * scale
+    return events[sel], t.mean(axis=0), sd(t), y.mean(axis=0), sd(y)
+
+
+def pooled(morph, pop, event, column):
+    """One column of the morphology tables of every realization of pop at event, concatenated."""
+    parts = [morph[pop][k][event][column] for k in sorted(morph.get(pop, {})) if event in morph[pop][k]]
+    return np.concatenate(parts) if parts else np.array([])
+
+
+def histogram_fractions(values, edges):
+    counts, _ = np.histogram(values, bins=edges)
+    total = counts.sum()
+    return counts / total if total else np.full(len(counts), math.nan)
+
+
+def ar_edges(max_value, width):
+    top = max(2.0 * 1.0 + width, max_value + width)
+    n = int(math.ceil((top - 1.0) / width))
+    return 1.0 + width * np.arange(n + 1)
+
+
+def finite_or_none(x):
+    x = float(x)
+    return x if math.isfinite(x) else None
