@@ -2,6 +2,7 @@
 
 #include "core/error.hpp"
 #include "dem/ballistic.hpp"
+#include "dem/stokesian_dem.hpp"
 #include "mc/monte_carlo.hpp"
 
 namespace shearagg::dem {
@@ -16,7 +17,15 @@ EncounterResult resolve_encounter(const Population& pop, const Event& ev, const 
   EncounterSystem sys = place_pair(pop, ev, cfg);
   if (model == "ballistic") return resolve_ballistic(std::move(sys), ev, cfg);
   if (model == "merge") return resolve_merge(std::move(sys), ev, cfg);
-  if (model == "stokesian") fail(ErrorKind::Usage, "model 'stokesian' is not available yet (use --model ballistic)");
+  if (model == "stokesian") {
+    DemSettings s = DemSettings::from_config(cfg);
+    if (!opt.integrator.empty()) s.integrator = opt.integrator;
+    s.quiet = opt.quiet;
+    s.trajectory_path = opt.trajectory_path;
+    s.trajectory_stride = opt.trajectory_stride;
+    s.failure_dump_path = opt.failure_dump_path;
+    return resolve_stokesian(std::move(sys), ev, cfg, s, opt.duration);
+  }
   fail(ErrorKind::Usage, "unknown model '" + model + "'");
 }
 

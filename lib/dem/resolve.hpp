@@ -9,8 +9,13 @@
 namespace shearagg::dem {
 
 struct ResolveOptions {
-  std::string model;  // overrides cfg.dem.model when not empty
-  bool quiet = true;
+  std::string model;            // overrides cfg.dem.model when not empty
+  std::string integrator;       // overrides cfg.dem.integrator when not empty
+  bool quiet = true;            // no progress on stderr
+  std::string trajectory_path;  // extended XYZ trajectory (stokesian model), empty: none
+  int trajectory_stride = 100;
+  std::string failure_dump_path;  // JSON dump of the last state on numerical failure
+  double duration = -1;           // override of the E20 duration (1/gammadot); < 0: E20
 };
 
 EncounterResult resolve_encounter(const Population& pop, const Event& ev, const RunConfig& cfg,

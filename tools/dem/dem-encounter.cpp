@@ -1,6 +1,7 @@
 // dem-encounter: resolve one Monte Carlo event (MODEL.md section 5).
 #include "core/config.hpp"
 #include "dem/resolve.hpp"
+#include "dem/stokesian_dem.hpp"
 #include "population/snapshot_io.hpp"
 #include "tool_main.hpp"
 
@@ -8,24 +9,48 @@ int main(int argc, char** argv) {
   using namespace shearagg;
   CLI::App app{
       "dem-encounter: simulate one encounter between the event's two aggregates and write the result.\n"
-      "Models: stokesian (Stokesian-dynamics DEM, MODEL.md section 5), ballistic (straight streamline,\n"
-      "rigid sticking at first contact), merge (verification stand-in: always aggregate).\n"
+      "Models: stokesian (Stokesian-dynamics DEM, MODEL.md section 5; the default of the config),\n"
+      "ballistic (straight streamline, rigid sticking at first contact), merge (verification stand-in).\n"
+      "Integrators of the stokesian model: implicit (default, ROS2 with error control and contact event\n"
+      "location) or explicit-paper (explicit Euler with the E19 step; the published reference).\n"
+      "The encounter lasts the E20 duration gammadot t_s = (|z0| - R_ij)/|y0| + 4 pi n_rot unless --duration.\n"
       "Output: encounter result (HDF5, SI units; docs/formats.md)."};
   add_standard_flags(app);
   std::string config, snapshot, event, out;
   dem::ResolveOptions opt;
-  bool quiet = false;
+  bool quiet = false, single = false;
+  std::int64_t aggregate = -1;
   app.add_option("--config", config, "run configuration (JSON)")->required();
   app.add_option("--snapshot", snapshot, "population snapshot the event was drawn from (HDF5)")->required();
-  app.add_option("--event", event, "event (JSON, from mc-schedule)")->required();
+  app.add_option("--event", event, "event (JSON, from mc-schedule)");
   app.add_option("--out", out, "encounter result to write (HDF5)")->required();
   app.add_option("--model", opt.model, "override dem.model of the config")
       ->check(CLI::IsMember({"stokesian", "ballistic", "merge"}));
+  app.add_option("--integrator", opt.integrator, "override dem.integrator of the config")
+      ->check(CLI::IsMember({"implicit", "explicit-paper"}));
+  app.add_option("--duration", opt.duration, "simulated time in units of 1/gammadot (default: E20)");
+  app.add_option("--trajectory", opt.trajectory_path, "write an extended-XYZ trajectory (m; OVITO, ParaView)");
+  app.add_option("--stride", opt.trajectory_stride, "steps between trajectory frames")->capture_default_str();
+  app.add_flag("--single", single, "single-aggregate mode: --aggregate ID alone in shear for --duration");
+  app.add_option("--aggregate", aggregate, "aggregate id for --single");
   app.add_flag("--quiet", quiet, "no progress on stderr");
   return run_tool(app, "dem-encounter", argc, argv, [&] {
     opt.quiet = quiet;
+    opt.failure_dump_path = out + ".failed.json";
     const RunConfig cfg = load_config(config);
     const Population pop = read_population(snapshot);
+    if (single) {
+      if (aggregate < 0 || opt.duration < 0) fail(ErrorKind::Usage, "--single needs --aggregate ID and --duration T");
+      dem::DemSettings s = dem::DemSettings::from_config(cfg);
+      if (!opt.integrator.empty()) s.integrator = opt.integrator;
+      s.quiet = opt.quiet;
+      s.trajectory_path = opt.trajectory_path;
+      s.trajectory_stride = opt.trajectory_stride;
+      s.failure_dump_path = opt.failure_dump_path;
+      write_encounter(out, dem::simulate_single(pop, aggregate, opt.duration, cfg, s));
+      return;
+    }
+    if (event.empty()) fail(ErrorKind::Usage, "--event is required (or use --single)");
     const Event ev = read_event(event);
     write_encounter(out, dem::resolve_encounter(pop, ev, cfg, opt));
   });

@@ -1,0 +1,86 @@
+// The Stokesian-dynamics DEM of one encounter (MODEL.md section 5, E16-E20).
+//
+// Overdamped motion (E16-E18): for every particle F^H + F^coll = 0 and T^H + T^coll = 0;
+// with E8 the generalized velocity V = [U; Omega] (6N) solves
+//     R_FU (V - V_inf(X)) = F_c(X) + R_FE : E_inf,
+// R from lib/hydro (far-field grand mobility inverted + lubrication), F_c (forces and
+// torques) from lib/contact (vdW, JKR with hysteresis, population-B springs).
+//
+// Two integrators (docs/dem.md):
+//  - "explicit-paper": explicit Euler, dt = min(dt_b, dt_opt) with dt_opt of E19, exactly
+//    as published: the yardstick (of order 1e8 steps per encounter).
+//  - "implicit" (default): the two-stage Rosenbrock (W-)method ROS2 (Verwer, Spee, Blom &
+//    Hundsdorfer 1999, gamma = 1 + 1/sqrt 2, L-stable, second order for any Jacobian
+//    approximation) with the stage matrix A = R - gamma h (R G + J_c), J_c the analytic
+//    Jacobian of the colloidal forces and G = dV_inf/dX; the hydrodynamic resistance is
+//    frozen within a step. Embedded first-order error estimate with step-size control,
+//    and event location: a step that would carry a pair more than event_tol past a
+//    contact switch (h = 0 on approach, h = h_po on separation) is shortened.
+// Internal units (core/units.hpp); gammadot = 1.
+#pragma once
+#include <array>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/config.hpp"
+#include "dem/encounter_system.hpp"
+
+namespace shearagg::dem {
+
+struct DemSettings {
+  std::string integrator = "implicit";  // "implicit" | "explicit-paper"
+  double dt_base = 1e-6;                // E19 base step dt_b (internal; 1e-7 s at 10/s)
+  double tol = 1e-4;                    // local error tolerance, units of a (rad for rotations)
+  double gap_rtol = 0.1;                // relative tolerance on the normal gap of close pairs
+  double approach_fraction = 0.3;       // a pair not in contact closes at most this fraction of its gap per step
+  double event_tol = 0.0;               // overshoot allowed past a switch gap (units of a); 0 -> 0.1 z0
+  double dt_max = 0.25;                 // largest implicit step (1/gammadot)
+  double dt_min = 1e-13;                // step-size floor: below it the run stops (numerical failure)
+  std::int64_t max_steps = 100000000;
+  double min_gap = -0.02;               // sanity bound on the gap of any pair (units of a): runaway overlap
+  bool quiet = true;
+  double progress_seconds = 2.0;        // stderr progress interval (wall time)
+  std::string trajectory_path;          // extended XYZ (OVITO/ParaView) if not empty
+  int trajectory_stride = 100;          // steps between frames
+  std::string failure_dump_path;        // JSON dump of the last state on numerical failure
+  static DemSettings from_config(const RunConfig& cfg);
+};
+
+struct DemReport {
+  double simulated_time = 0;  // internal
+  std::int64_t steps = 0, rejected = 0;
+  int contacts_formed = 0, contacts_broken = 0, yields = 0;
+  double min_gap_seen = 1e300;
+  long far_field_builds = 0;
+  // Implicit integrator: which error component limited accepted steps (translation,
+  // rotation, gap) and why steps were rejected (same three, stage overlap, contact event).
+  std::array<std::int64_t, 3> limited_by{};
+  std::array<std::int64_t, 5> rejected_by{};
+  double wall_seconds = 0;
+  nlohmann::json to_json() const;
+};
+
+// E20: gammadot t_s = (|z0_j| - (R_i + R_j)) / |y0_j| + 4 pi n_rot.
+double encounter_duration(const Event& ev, double n_rot);
+
+// Simulates `sys` for `duration` (internal time) in shear; updates positions and bonds
+// (the contact graph, with spring states) in place. Throws Error(Numerical) on NaN/Inf,
+// runaway overlap, step-size collapse or too many steps, after writing the failure dump.
+DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, const DemSettings& s);
+
+// dem-encounter --model stokesian: simulate the placed pair to the E20 duration (or
+// `duration` when >= 0, 1/gammadot), classify the outcome, fill the result.
+EncounterResult resolve_stokesian(EncounterSystem sys, const Event& ev, const RunConfig& cfg, const DemSettings& s,
+                                  double duration = -1);
+
+}  // namespace shearagg::dem
+
+namespace shearagg::dem {
+// Single-aggregate mode (debugging restructuring and rotation): aggregate `id` of the
+// snapshot alone in shear for `duration` (1/gammadot), centre of mass at the origin.
+// Outcome "miss" if it stays one aggregate, "split" otherwise; event_index = -1.
+EncounterResult simulate_single(const Population& pop, std::int64_t id, double duration, const RunConfig& cfg,
+                                const DemSettings& s);
+}  // namespace shearagg::dem

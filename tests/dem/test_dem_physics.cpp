@@ -1,0 +1,215 @@
+// Physics checks of the Stokesian DEM (MODEL.md section 5; issue 5), each against an
+// independent value: the undisturbed flow, the JKR equilibrium gap of MODEL.md 4.2,
+// the rigid-doublet motion from the rigid-body solver of lib/hydro, exact symmetry
+// between populations A and B for monomers, and conservation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "dem/stokesian_dem.hpp"
+#include "dem_test_util.hpp"
+#include "hydro/stokesian_system.hpp"
+
+using namespace shearagg;
+using namespace shearagg::testing;
+
+namespace {
+dem::DemSettings settings(const RunConfig& cfg) { return dem::DemSettings::from_config(cfg); }
+// h(F = 0) of MODEL.md 4.2 for the default parameters: -0.31690 nm, a = 500 nm.
+constexpr double kJkrZeroLoadGap = -0.31690e-9 / 500e-9;
+}  // namespace
+
+TEST(DemPhysics, FarApartMonomersFollowTheUndisturbedFlow) {
+  // Two force-free spheres 30 a apart. The disturbance of a force-free sphere in shear
+  // is its stresslet field, |u'| <= (5/2)(a/r)^2 gammadot a ~ 2.8e-3 at r = 30 a; over
+  // t = 2 that bounds the deviation from u = y e_z by 5.6e-3 a.
+  const RunConfig cfg = dem_config("A");
+  auto sys = make_system({Vec3(0, 1, 0)}, {Vec3(30, -1, 0)}, false);
+  const double t = 2.0;
+  dem::simulate(sys, t, cfg, settings(cfg));
+  EXPECT_NEAR(sys.x[0].z(), 1 * t, 5.6e-3);
+  EXPECT_NEAR(sys.x[1].z(), -1 * t, 5.6e-3);
+  EXPECT_NEAR(sys.x[0].y(), 1, 5.6e-3);
+  EXPECT_NEAR(sys.x[1].x(), 30, 5.6e-3);
+  EXPECT_TRUE(sys.bonds.empty());
+}
+
+TEST(DemPhysics, ContactRelaxesToTheJkrGapAndStaysThereUnderShear) {
+  for (const char* pop : {"A", "B"}) {
+    const RunConfig cfg = dem_config(pop);
+    // Touching at gap 0, bonded, axis along the flow: the doublet tumbles.
+    auto sys = make_system({Vec3(0, 0, -1)}, {Vec3(0, 0, 1)}, cfg.springs_enabled());
+    sys.bonds = {dem::new_bond(sys.x, 0, 1, cfg.springs_enabled())};
+    for (int k = 0; k < 4; ++k) {
+      dem::simulate(sys, 2.5, cfg, settings(cfg));  // 10/gammadot in all: more than half a tumble
+      ASSERT_EQ(sys.bonds.size(), 1u) << pop;
+      // Tolerance 1% of the gap (3 pm): the hydrodynamic load on the doublet is O(1)
+      // internal force units against F_adh = 2.35e5, so the load shifts h(F) by < 1e-5
+      // relative; what remains is the integrator's O(h^2) bond-chord residual.
+      EXPECT_NEAR(gap(sys, 0, 1), kJkrZeroLoadGap, 0.01 * std::abs(kJkrZeroLoadGap)) << pop << " after " << 2.5 * (k + 1);
+    }
+  }
+}
+
+TEST(DemPhysics, BondedDimerOfPopulationBTumblesLikeTheRigidDoublet) {
+  // Reference: the rigid-body motion of the same doublet from lib/hydro's rigid-group
+  // solver (6 unknowns for the pair), integrated with RK4 at dt = 0.01 (its own error
+  // ~1e-8). Both start with the axis along the flow (z) in the shear plane (y-z).
+  const RunConfig cfg = dem_config("B");
+  const double T = 8.0;  // about half a Jeffery period of a touching doublet
+  hydro::StokesianSystem hs;
+  auto axis_rate = [&](const Vec3& d) {
+    hs.set_positions({-0.5 * d, 0.5 * d});
+    const auto m = hs.solve_rigid({{0, 1}}, Eigen::VectorXd::Zero(12), 1.0);
+    return Vec3(m.angular_velocity[0].cross(d));
+  };
+  const double r = 2.0 + kJkrZeroLoadGap;
+  Vec3 d(0, 0, r);
+  const double dt = 0.01;
+  for (int k = 0; k < static_cast<int>(T / dt); ++k) {
+    const Vec3 k1 = axis_rate(d), k2 = axis_rate(d + 0.5 * dt * k1), k3 = axis_rate(d + 0.5 * dt * k2),
+               k4 = axis_rate(d + dt * k3);
+    d += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    d *= r / d.norm();
+  }
+  const double ref_angle = std::atan2(d.y(), d.z());
+  auto sys = make_system({Vec3(0, 0, -r / 2)}, {Vec3(0, 0, r / 2)}, true);
+  sys.bonds = {dem::new_bond(sys.x, 0, 1, true)};
+  dem::simulate(sys, T, cfg, settings(cfg));
+  const Vec3 e = sys.x[1] - sys.x[0];
+  double angle = std::atan2(e.y(), e.z());
+  if (angle - ref_angle > M_PI) angle -= 2 * M_PI;
+  if (angle - ref_angle < -M_PI) angle += 2 * M_PI;
+
+  // The reference turned by a large angle (it is not a trivial comparison).
+  EXPECT_GT(std::abs(ref_angle), 1.0);
+  // 0.02 rad: the springs let the pair roll by (torque / spring stiffness) ~ 1e-3 rad,
+  // and the integrator's phase error at the default tolerance (1e-5) is 7e-3 rad here
+  // (measured: 0.15, 0.033, 0.0074, 0.0018 rad at tolerances 1e-3 ... 1e-6, converging
+  // on this reference).
+  EXPECT_NEAR(angle, ref_angle, 0.02);
+  EXPECT_NEAR(e.x(), 0.0, 1e-6);  // stays in the shear plane by symmetry
+}
+
+TEST(DemPhysics, MonomerCaptureSmallOffsetsCapturedLargeMissedSameForAAndB) {
+  // j released 6 a upstream at (x0, y0). For monomers the springs of population B only
+  // act after contact, and no contact breaks, so A and B must give the same outcomes:
+  // an exact check. The critical offset along x at y0 = 1 is reported.
+  auto captured = [](const char* pop, double x0, double y0) {
+    const RunConfig cfg = dem_config(pop);
+    auto sys = monomer_pair(x0, y0, 6.0, cfg.springs_enabled());
+    dem::simulate(sys, pair_duration(y0, 6.0, 0.5), cfg, dem::DemSettings::from_config(cfg));
+    return !sys.bonds.empty();
+  };
+  for (const char* pop : {"A", "B"}) {
+    EXPECT_TRUE(captured(pop, 0.2, 1.0)) << pop;
+    EXPECT_TRUE(captured(pop, 0.0, 0.5)) << pop;
+    EXPECT_FALSE(captured(pop, 1.95, 1.0)) << pop;
+    EXPECT_FALSE(captured(pop, 0.0, 1.98)) << pop;
+  }
+  double crit[2];
+  for (int p = 0; p < 2; ++p) {
+    const char* pop = p == 0 ? "A" : "B";
+    double lo = 0.2, hi = 1.95;
+    for (int it = 0; it < 7; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (captured(pop, mid, 1.0) ? lo : hi) = mid;
+    }
+    crit[p] = 0.5 * (lo + hi);
+  }
+  EXPECT_NEAR(crit[0], crit[1], 0.02) << "critical offsets of A and B differ";
+  ::testing::Test::RecordProperty("critical_x0_at_y0_1_A", std::to_string(crit[0]));
+  ::testing::Test::RecordProperty("critical_x0_at_y0_1_B", std::to_string(crit[1]));
+  std::printf("critical offset x0 at y0 = a: A %.3f a, B %.3f a\n", crit[0], crit[1]);
+}
+
+TEST(DemPhysics, EncountersConservePrimaryParticlesAndClassifyOutcomes) {
+  const RunConfig cfg = dem_config("B");
+  // Monomer onto a dimer: aggregation, 3 particles, one aggregate.
+  auto sys = make_system({Vec3(0, 0, -1), Vec3(0, 0, 1)}, {Vec3(0.3, 0.8, -7)}, true);
+  dem::simulate(sys, pair_duration(0.8, 7, 0.25), cfg, dem::DemSettings::from_config(cfg));
+  std::string oc;
+  auto out = dem::split_components(sys, &oc);
+  EXPECT_EQ(oc, "aggregation");
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].size(), 3);
+  EXPECT_EQ(out[0].id, -1);
+  // A far pass: miss, ids kept, members unchanged.
+  auto miss = make_system({Vec3(0, 0, -1), Vec3(0, 0, 1)}, {Vec3(5, 1, -7)}, true);
+  dem::simulate(miss, 2.0, cfg, dem::DemSettings::from_config(cfg));
+  out = dem::split_components(miss, &oc);
+  EXPECT_EQ(oc, "miss");
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].id, 0);
+  EXPECT_EQ(out[1].id, 1);
+  EXPECT_EQ(out[0].size() + out[1].size(), 3);
+}
+
+TEST(DemPhysics, OutcomeClassificationOnConstructedGraphs) {
+  // Constructed contact graphs (no dynamics): i = {0,1,2}, j = {3,4}.
+  auto sys = make_system({Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(4, 0, 0)}, {Vec3(0, 5, 0), Vec3(2, 5, 0)}, false);
+  std::string oc;
+  // Split: i loses its bond 1-2.
+  auto split = sys;
+  split.bonds.erase(std::remove_if(split.bonds.begin(), split.bonds.end(), [](const Bond& b) { return b.p == 1 && b.q == 2; }),
+                    split.bonds.end());
+  auto out = dem::split_components(split, &oc);
+  EXPECT_EQ(oc, "split");
+  EXPECT_EQ(out.size(), 3u);
+  // Exchange: particle 2 leaves i and joins j.
+  auto ex = split;
+  ex.bonds.push_back({2, 3});
+  out = dem::split_components(ex, &oc);
+  EXPECT_EQ(oc, "exchange");
+  EXPECT_EQ(out.size(), 2u);
+  for (const auto& a : out) EXPECT_EQ(a.id, -1);
+  // Aggregation: a bond between the two.
+  auto agg = sys;
+  agg.bonds.push_back({2, 3});
+  out = dem::split_components(agg, &oc);
+  EXPECT_EQ(oc, "aggregation");
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].size(), 5);
+  EXPECT_EQ(out[0].bonds.size(), 4u);
+  // Miss.
+  out = dem::split_components(sys, &oc);
+  EXPECT_EQ(oc, "miss");
+  int total = 0;
+  for (const auto& a : out) total += a.size();
+  EXPECT_EQ(total, 5);
+}
+
+TEST(DemPhysics, NumericalFailuresStopWithADiagnostic) {
+  const RunConfig cfg = dem_config("A");
+  const std::string dump = (std::filesystem::temp_directory_path() / "shearagg-dem-failure.json").string();
+  std::filesystem::remove(dump);
+  // Overlapping particles that are not in contact: the vdW force is singular there.
+  auto sys = make_system({Vec3(0, 0, 0)}, {Vec3(0, 0, 1.9)}, false);
+  dem::DemSettings s = dem::DemSettings::from_config(cfg);
+  s.failure_dump_path = dump;
+  try {
+    dem::simulate(sys, 1.0, cfg, s);
+    FAIL() << "expected a numerical failure";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Numerical);
+    EXPECT_NE(std::string(e.what()).find(dump), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(std::filesystem::exists(dump));
+  std::filesystem::remove(dump);
+  // Non-finite input.
+  auto nan = make_system({Vec3(0, 0, 0)}, {Vec3(0, std::nan(""), 5)}, false);
+  EXPECT_THROW(dem::simulate(nan, 1.0, cfg, dem::DemSettings::from_config(cfg)), Error);
+  // Step-size collapse: a floor above the first trial step.
+  auto ok = monomer_pair(0.2, 1.0, 6.0, false);
+  dem::DemSettings floor = dem::DemSettings::from_config(cfg);
+  floor.dt_min = 1.0;
+  try {
+    dem::simulate(ok, 5.0, cfg, floor);
+    FAIL() << "expected a step-size collapse";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Numerical);
+    EXPECT_NE(std::string(e.what()).find("collapsed"), std::string::npos) << e.what();
+  }
+}
