@@ -55,7 +55,9 @@ function(shearagg_add_test name)
     SHEARAGG_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
     SHEARAGG_TOOL_DIR="${PROJECT_BINARY_DIR}/tools"
     SHEARAGG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+  # A list of labels must reach set_tests_properties as one escaped value.
+  string(REPLACE ";" "\\\\;" labels "${T_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
 endfunction()
 
 # shearagg_add_tool(NAME SOURCES ... DEPS ...): one executable in tools/.

@@ -23,4 +23,4 @@ model:
   system:
     n0: 200
   dem:
-    model: ballistic      # the lead flips this to stokesian once dem-encounter provides it
+    model: stokesian

@@ -1,3 +1,4 @@
 shearagg_add_test(test_dem_physics SOURCES test_dem_physics.cpp DEPS shearagg_dem LABELS "dem")
 # Runs the explicit reference for ~1e6 steps per case: Release only (not under sanitizers).
 shearagg_add_test(test_dem_agreement SOURCES test_dem_agreement.cpp DEPS shearagg_dem LABELS "dem;no_sanitizer")
+shearagg_add_bench(bench_dem_encounter SOURCES bench_dem_encounter.cpp DEPS shearagg_dem)

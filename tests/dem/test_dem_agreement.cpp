@@ -95,6 +95,8 @@ TEST(DemAgreement, DefaultIntegratorConvergesWithTheTolerance) {
     prev = d;
     // At the default tolerance: 1.0e-2 a measured; 2e-2 a allows for platform round-off
     // in the step-size sequence (the deviation is the phase of the tumble).
-    if (tol == cfg.dem.rel_tol) EXPECT_LT(d, 2e-2);
+    if (tol == cfg.dem.rel_tol) {
+      EXPECT_LT(d, 2e-2);
+    }
   }
 }
