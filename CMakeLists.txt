@@ -12,6 +12,9 @@ endif()
 option(SHEARAGG_WERROR "Treat warnings as errors" OFF)
 option(SHEARAGG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SHEARAGG_BENCH "Build the Google Benchmark programs" ON)
+# Off by default: binaries built on a login node must run on the compute nodes. On one
+# machine, ON makes Eigen's dense kernels 2.5-3x faster (docs/performance.md).
+option(SHEARAGG_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
@@ -28,6 +31,9 @@ add_library(shearagg_options INTERFACE)
 target_compile_options(shearagg_options INTERFACE -Wall -Wextra -Wpedantic)
 if(SHEARAGG_WERROR)
   target_compile_options(shearagg_options INTERFACE -Werror)
+endif()
+if(SHEARAGG_NATIVE)
+  target_compile_options(shearagg_options INTERFACE -march=native)
 endif()
 if(SHEARAGG_SANITIZE)
   target_compile_options(shearagg_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -55,9 +61,12 @@ function(shearagg_add_test name)
     SHEARAGG_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
     SHEARAGG_TOOL_DIR="${PROJECT_BINARY_DIR}/tools"
     SHEARAGG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  # A list of labels must reach set_tests_properties as one escaped value.
-  string(REPLACE ";" "\\\\;" labels "${T_LABELS}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
+  # One label per test program (gtest_discover_tests does not pass a list through).
+  list(LENGTH T_LABELS n_labels)
+  if(n_labels GREATER 1)
+    message(FATAL_ERROR "shearagg_add_test(${name}): give one label")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
 endfunction()
 
 # shearagg_add_tool(NAME SOURCES ... DEPS ...): one executable in tools/.

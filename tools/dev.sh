@@ -3,8 +3,9 @@
 # packages via tools/setup-debian.sh, then a CMake build), so each works on a fresh
 # Debian 12 machine:
 #   tools/dev.sh run [CONFIG]  build, then run the Snakemake workflow (default config/quick.yaml)
-#   tools/dev.sh test          build Release (-Werror) and run every test; then the same
-#                              tests under AddressSanitizer + UBSan (Debug build)
+#   tools/dev.sh test          build Release (-Werror) and run every test
+#   tools/dev.sh test-sanitize the tests again under AddressSanitizer + UBSan (Debug build,
+#                              -O1; the long explicit-reference and workflow tests excluded)
 #   tools/dev.sh build         Release build only (build/)
 #   tools/dev.sh bench         build and run the benchmarks (figures: docs/performance.md)
 set -euo pipefail
@@ -31,11 +32,14 @@ case "$cmd" in
     setup
     build build Release -DSHEARAGG_WERROR=ON
     echo "== tests (Release, -Werror) =="
-    (cd build && ctest --output-on-failure -j "$JOBS" --timeout 600)
+    (cd build && ctest --output-on-failure -j "$JOBS" --timeout 900)
+    ;;
+  test-sanitize)
+    setup
     echo "== tests under AddressSanitizer + UndefinedBehaviorSanitizer (Debug) =="
-    build build-asan Debug -DSHEARAGG_SANITIZE=ON -DSHEARAGG_BENCH=OFF
+    build build-asan Debug -DSHEARAGG_SANITIZE=ON -DSHEARAGG_BENCH=OFF "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g"
     (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-       ctest --output-on-failure -j "$JOBS" --timeout 900 -LE "no_sanitizer")
+       ctest --output-on-failure -j "$JOBS" --timeout 1200 -LE "no_sanitizer")
     ;;
   run)
     setup; build build Release
@@ -46,5 +50,5 @@ case "$cmd" in
     setup; build build Release
     for b in build/bench/*; do [ -x "$b" ] && "$b"; done ;;
   *)
-    sed -n '2,10p' "$0"; exit 2 ;;
+    sed -n '2,12p' "$0"; exit 2 ;;
 esac

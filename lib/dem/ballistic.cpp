@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "population/geometry.hpp"
 
 namespace shearagg::dem {
 
@@ -72,24 +71,25 @@ EncounterResult resolve_ballistic(EncounterSystem sys, const Event& ev, const Ru
 }
 
 EncounterResult resolve_merge(EncounterSystem sys, const Event& ev, const RunConfig& cfg) {
-  // Sweep j head-on towards i's centre of mass from a clear distance; a line
-  // through the centre of mass can miss a non-convex aggregate, so try the six
-  // axis directions in turn (one always hits: i's particle nearest the centre lies
-  // on or next to some axis line only approximately, so sweep lines through each
-  // of i's particle centres too).
-  const double clear = outer_radius(Aggregate{-1, {sys.x.begin(), sys.x.begin() + sys.n_i}, {}, -1, -1, -1, -1}) +
-                       outer_radius(Aggregate{-1, {sys.x.begin() + sys.n_i, sys.x.end()}, {}, -1, -1, -1, -1}) + 2.0;
-  const Vec3 cj = [&] {
-    Vec3 c = Vec3::Zero();
-    for (int p = sys.n_i; p < sys.size(); ++p) c += sys.x[static_cast<size_t>(p)];
-    return Vec3(c / sys.n_j);
-  }();
+  // Sweep j rigidly towards i along a coordinate axis, with j's centre of mass on the
+  // line through one of i's particle centres, from a clear distance; the first contact
+  // sticks. For compact shapes the first trial hits; the loop over i's particles and
+  // the three axes covers non-convex ones (j's centre of mass in a hole of j). The
+  // order of the trials is fixed, so the result is deterministic.
+  Vec3 ci = Vec3::Zero(), cj = Vec3::Zero();
+  for (int p = 0; p < sys.n_i; ++p) ci += sys.x[static_cast<size_t>(p)];
+  for (int p = sys.n_i; p < sys.size(); ++p) cj += sys.x[static_cast<size_t>(p)];
+  ci /= sys.n_i;
+  cj /= sys.n_j;
+  double ri = 0, rj = 0;
+  for (int p = 0; p < sys.n_i; ++p) ri = std::max(ri, (sys.x[static_cast<size_t>(p)] - ci).norm());
+  for (int p = sys.n_i; p < sys.size(); ++p) rj = std::max(rj, (sys.x[static_cast<size_t>(p)] - cj).norm());
+  const double clear = 2.0 * (ri + rj) + 4.0;  // no contact possible at the start
   for (int p = 0; p < sys.n_i; ++p) {
     for (int axis = 0; axis < 3; ++axis) {
       Vec3 d = Vec3::Zero();
       d[axis] = 1.0;
       EncounterSystem trial = sys;
-      // Put j's centre of mass on the line through particle p along d, upstream.
       const Vec3 target = sys.x[static_cast<size_t>(p)] - clear * d;
       for (int q = sys.n_i; q < sys.size(); ++q) trial.x[static_cast<size_t>(q)] += target - cj;
       const double s = first_contact_travel(trial, d);

@@ -7,6 +7,16 @@
 
 namespace shearagg::dem {
 
+DemSettings settings_for(const RunConfig& cfg, const ResolveOptions& opt) {
+  DemSettings s = DemSettings::from_config(cfg);
+  if (!opt.integrator.empty()) s.integrator = opt.integrator;
+  s.quiet = opt.quiet;
+  s.trajectory_path = opt.trajectory_path;
+  s.trajectory_stride = opt.trajectory_stride;
+  s.failure_dump_path = opt.failure_dump_path;
+  return s;
+}
+
 EncounterResult resolve_encounter(const Population& pop, const Event& ev, const RunConfig& cfg,
                                   const ResolveOptions& opt) {
   if (ev.snapshot_digest != mc::population_digest(pop))
@@ -18,13 +28,7 @@ EncounterResult resolve_encounter(const Population& pop, const Event& ev, const 
   if (model == "ballistic") return resolve_ballistic(std::move(sys), ev, cfg);
   if (model == "merge") return resolve_merge(std::move(sys), ev, cfg);
   if (model == "stokesian") {
-    DemSettings s = DemSettings::from_config(cfg);
-    if (!opt.integrator.empty()) s.integrator = opt.integrator;
-    s.quiet = opt.quiet;
-    s.trajectory_path = opt.trajectory_path;
-    s.trajectory_stride = opt.trajectory_stride;
-    s.failure_dump_path = opt.failure_dump_path;
-    return resolve_stokesian(std::move(sys), ev, cfg, s, opt.duration);
+    return resolve_stokesian(std::move(sys), ev, cfg, settings_for(cfg, opt), opt.duration);
   }
   fail(ErrorKind::Usage, "unknown model '" + model + "'");
 }

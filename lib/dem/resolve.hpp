@@ -18,6 +18,10 @@ struct ResolveOptions {
   double duration = -1;           // override of the E20 duration (1/gammadot); < 0: E20
 };
 
+struct DemSettings;
+// The Stokesian DEM's settings: the config's, overridden by the command-line options.
+DemSettings settings_for(const RunConfig& cfg, const ResolveOptions& opt);
+
 EncounterResult resolve_encounter(const Population& pop, const Event& ev, const RunConfig& cfg,
                                   const ResolveOptions& opt);
 

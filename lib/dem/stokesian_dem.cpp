@@ -74,7 +74,7 @@ class Engine {
     double h = s_.integrator == "implicit" ? 1e-3 : s_.dt_base;
     write_frame();
     try {
-      loop(duration, wall0, last_progress, h);
+      loop(duration, last_progress, h);
     } catch (const Error& e) {
       // Failures detected inside lib/hydro or lib/contact get the same diagnostic dump.
       if (e.kind() == ErrorKind::Numerical && !failed_) numerical(e.what());
@@ -85,16 +85,16 @@ class Engine {
   }
 
  private:
-  void loop(double duration, Clock::time_point wall0, Clock::time_point last_progress, double h) {
-    (void)wall0;
+  void loop(double duration, Clock::time_point last_progress, double h) {
     while (t_ < duration * (1 - 1e-14)) {
       if (rep_.steps + rep_.rejected >= s_.max_steps)
         numerical("more than dem.max_steps = " + std::to_string(s_.max_steps) + " steps");
-      h = std::min(h, duration - t_);
       if (s_.integrator == "explicit-paper") {
         explicit_step(duration);
       } else {
-        h = implicit_step(h);
+        // The collapse check applies to the controller's step, not to the clip at the end.
+        if (h < s_.dt_min) numerical("time step collapsed to " + std::to_string(h) + " (1/gammadot)");
+        h = implicit_step(std::min(h, duration - t_));
       }
       if (!s_.quiet && std::chrono::duration<double>(Clock::now() - last_progress).count() > s_.progress_seconds) {
         last_progress = Clock::now();
@@ -139,8 +139,8 @@ class Engine {
         const double du = (V.segment<3>(6 * b) - V.segment<3>(6 * a)).norm();
         if (du > 0) dt = std::min(dt, c * z0 / du);
       }
+    if (dt < s_.dt_min) numerical("time step collapsed to " + std::to_string(dt) + " (1/gammadot)");
     dt = std::min(dt, duration - t_);
-    if (dt < s_.dt_min) numerical("time step collapsed to " + std::to_string(dt));
     std::vector<Vec3> xn(x_), theta(static_cast<size_t>(n_));
     for (int b = 0; b < n_; ++b) {
       xn[b] += dt * V.segment<3>(6 * b);
@@ -152,7 +152,6 @@ class Engine {
   // ---------------------------------------------------------------- implicit (ROS2)
   // One attempted step of size h; returns the next step size to try.
   double implicit_step(double h) {
-    if (h < s_.dt_min) numerical("time step collapsed to " + std::to_string(h) + " (1/gammadot)");
     if (!hydro_current_) {
       hs_.set_positions(x_);
       R_ = hs_.R_FU();
@@ -162,7 +161,6 @@ class Engine {
       b0_ = R_ * undisturbed(x_) + f_ + rfe_;
       hydro_current_ = true;
     }
-    const Eigen::Index m = 6 * n_;
     MatX A = R_;
     // A = R - gamma h (R G + J_c); G = dV_inf/dX has one entry per particle: du_z/dy = 1.
     const double gh = kGammaRos2 * h;
@@ -216,7 +214,6 @@ class Engine {
     const double e = error_norm(err, err_raw, &which);
     if (!(e <= 1.0)) return reject(h * std::max(0.2, 0.9 / std::sqrt(std::max(e, 1e-300))), which);
     ++rep_.limited_by[static_cast<size_t>(which)];
-    (void)m;
     accept(xn, theta, h);
     const double grow = e > 0 ? 0.9 / std::sqrt(e) : 4.0;
     return std::min(s_.dt_max, h * std::min(4.0, std::max(0.2, grow)));

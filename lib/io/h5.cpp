@@ -8,11 +8,16 @@ namespace shearagg::h5 {
 
 namespace {
 
-// Silence HDF5's own error stack printing once; we report errors ourselves.
-struct Silence {
-  Silence() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
-};
-const Silence silence_once;
+// Silence HDF5's own error stack printing (we report errors ourselves). Done on first
+// use, not in a static initializer, so tools that never touch HDF5 (--help, --version)
+// do not pay for the library's initialisation.
+void silence_hdf5() {
+  static const bool done = [] {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    return true;
+  }();
+  (void)done;
+}
 
 [[noreturn]] void input_error(const std::string& where, const std::string& what) {
   fail(ErrorKind::Input, where + ": " + what);
@@ -232,12 +237,14 @@ std::string Group::dataset_attr_string(const std::string& dataset, const std::st
 }
 
 Group create_file(const std::string& path) {
+  silence_hdf5();
   Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
   if (!f.valid()) io_error(path, "cannot create HDF5 file");
   return Group(std::move(f), path, "/");
 }
 
 Group open_file(const std::string& path) {
+  silence_hdf5();
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) input_error(path, "no such file");
   if (H5Fis_hdf5(path.c_str()) <= 0)

@@ -1,7 +1,9 @@
 // Benchmark (issue 5): wall time and step count of one full encounter (E20 duration)
 // with the default integrator, for N = 2, ~10 and ~50 particles, populations A and B,
 // and the explicit reference (E19) timed over a measured fraction and extrapolated.
-// Usage: bench_dem_encounter [max_particles=60] [tol=config default] [n_rot=8]
+// Usage: bench_dem_encounter [max_particles=60] [tol=config default] [n_rot=8] [min_particles=0] [fraction=1]
+// fraction < 1 simulates that fraction of the E20 duration with the implicit integrator and
+// extrapolates its steps and wall time linearly (marked with ~ in the table).
 // Prints a Markdown table (docs/performance.md).
 #include <chrono>
 #include <cstdio>
@@ -16,6 +18,8 @@ using namespace shearagg;
 int main(int argc, char** argv) {
   const int max_n = argc > 1 ? std::atoi(argv[1]) : 60;
   const double n_rot = argc > 3 ? std::atof(argv[3]) : 8.0;
+  const int min_n = argc > 4 ? std::atoi(argv[4]) : 0;
+  const double fraction = argc > 5 ? std::atof(argv[5]) : 1.0;
   struct Case {
     int ni, nj;
   };
@@ -24,7 +28,7 @@ int main(int argc, char** argv) {
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const char* pop : {"A", "B"}) {
     for (const auto& c : cases) {
-      if (c.ni + c.nj > max_n) continue;
+      if (c.ni + c.nj > max_n || c.ni + c.nj < min_n) continue;
       const RunConfig cfg = testing::dem_config(pop);
       dem::DemSettings s = dem::DemSettings::from_config(cfg);
       if (argc > 2) s.tol = std::atof(argv[2]);
@@ -43,7 +47,7 @@ int main(int argc, char** argv) {
       ev.radius_j = outer_radius(aj);
       const double duration = dem::encounter_duration(ev, n_rot);
       auto sys = base;
-      const auto rep = dem::simulate(sys, duration, cfg, s);
+      const auto rep = dem::simulate(sys, fraction * duration, cfg, s);
       std::string oc;
       dem::split_components(sys, &oc);
       // Explicit reference over 0.02/gammadot from the start (far approach: E19's c = 5
@@ -57,9 +61,11 @@ int main(int argc, char** argv) {
       const auto rr = dem::simulate(ref, frac_t, cfg, se);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double steps_per_t = rr.steps / frac_t, wall_per_t = wall / frac_t;
-      std::printf("| %s | %d (%d + %d) | %s | %lld | %.2f | %.3g | %.3g | %.3g | %.3g | %.0f |\n", pop, c.ni + c.nj, c.ni,
-                  c.nj, oc.c_str(), static_cast<long long>(rep.steps), rep.wall_seconds, steps_per_t, wall_per_t,
-                  steps_per_t * duration, wall_per_t * duration, steps_per_t * duration / rep.steps);
+      const double steps = rep.steps / fraction, wall_imp = rep.wall_seconds / fraction;
+      const char* mark = fraction < 1 ? "~" : "";
+      std::printf("| %s | %d (%d + %d) | %s | %s%.0f | %s%.2f | %.3g | %.3g | %.3g | %.3g | %s%.0f |\n", pop, c.ni + c.nj,
+                  c.ni, c.nj, fraction < 1 ? "(partial)" : oc.c_str(), mark, steps, mark, wall_imp, steps_per_t, wall_per_t,
+                  steps_per_t * duration, wall_per_t * duration, mark, steps_per_t * duration / steps);
       std::fflush(stdout);
     }
   }

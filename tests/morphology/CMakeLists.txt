@@ -3,6 +3,6 @@ shearagg_add_test(test_morphology
   DEPS shearagg_morphology LABELS morphology)
 shearagg_add_test(test_morphology_tools
   SOURCES test_morphology_tools.cpp
-  DEPS shearagg_morphology shearagg_population nlohmann_json::nlohmann_json LABELS morphology tools)
+  DEPS shearagg_morphology shearagg_population nlohmann_json::nlohmann_json LABELS morphology)
 add_dependencies(test_morphology_tools analyze-morphology fit-fractal)
 shearagg_add_bench(bench_morphology SOURCES bench_morphology.cpp DEPS shearagg_morphology)

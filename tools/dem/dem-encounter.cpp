@@ -41,13 +41,7 @@ int main(int argc, char** argv) {
     const Population pop = read_population(snapshot);
     if (single) {
       if (aggregate < 0 || opt.duration < 0) fail(ErrorKind::Usage, "--single needs --aggregate ID and --duration T");
-      dem::DemSettings s = dem::DemSettings::from_config(cfg);
-      if (!opt.integrator.empty()) s.integrator = opt.integrator;
-      s.quiet = opt.quiet;
-      s.trajectory_path = opt.trajectory_path;
-      s.trajectory_stride = opt.trajectory_stride;
-      s.failure_dump_path = opt.failure_dump_path;
-      write_encounter(out, dem::simulate_single(pop, aggregate, opt.duration, cfg, s));
+      write_encounter(out, dem::simulate_single(pop, aggregate, opt.duration, cfg, dem::settings_for(cfg, opt)));
       return;
     }
     if (event.empty()) fail(ErrorKind::Usage, "--event is required (or use --single)");

@@ -1,0 +1,69 @@
+// dem-encounter as a user runs it: the Stokesian model on a real event, the
+// trajectory file, the single-aggregate mode, and a numerical failure (exit code 5,
+// failure dump written, no result file).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "population/encounter.hpp"
+#include "population/snapshot_io.hpp"
+#include "tool_runner.hpp"
+
+using shearagg::testing::run_tool;
+namespace fs = std::filesystem;
+
+namespace {
+struct Dir {
+  std::string d;
+  explicit Dir(const std::string& name, const std::string& config) : d(shearagg::testing::scratch_dir(name)) {
+    std::ofstream(d + "/run.json") << config;
+    EXPECT_EQ(run_tool("population-update", "--init --config run.json --out s0.h5", d).code, 0);
+    EXPECT_EQ(run_tool("mc-schedule", "--config run.json --snapshot s0.h5 --out e0.json", d).code, 0);
+  }
+  ~Dir() { fs::remove_all(d); }
+};
+}  // namespace
+
+TEST(DemTool, StokesianEncounterWithTrajectory) {
+  Dir t("dem-tool", R"({"config_version": 1, "population": "B", "seed": 4, "system": {"n0": 6}, "dem": {"n_rot": 0.5}})");
+  auto r = run_tool("dem-encounter",
+                    "--quiet --config run.json --snapshot s0.h5 --event e0.json --out r0.h5 --trajectory r0.xyz --stride 50",
+                    t.d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto res = shearagg::read_encounter(t.d + "/r0.h5");
+  EXPECT_EQ(res.model, "stokesian");
+  EXPECT_EQ(res.integrator, "implicit");
+  int n = 0;
+  for (const auto& a : res.aggregates) n += a.size();
+  EXPECT_EQ(n, 2);  // two monomers in, two particles out
+  EXPECT_GT(res.n_steps, 0);
+  // Extended XYZ: frames of "2", a Properties= comment line, 2 particle lines.
+  std::ifstream xyz(t.d + "/r0.xyz");
+  std::string line;
+  int lines = 0, frames = 0;
+  while (std::getline(xyz, line)) {
+    ++lines;
+    if (line.rfind("Properties=species:S:1:pos:R:3", 0) == 0) ++frames;
+  }
+  EXPECT_GE(frames, 2);
+  EXPECT_EQ(lines, 4 * frames);
+  // The result feeds population-update.
+  EXPECT_EQ(run_tool("population-update", "--config run.json --snapshot s0.h5 --event e0.json --encounter r0.h5 --out s1.h5", t.d).code, 0);
+  // Single-aggregate mode on an aggregate of the new snapshot.
+  const auto pop = shearagg::read_population(t.d + "/s1.h5");
+  auto s = run_tool("dem-encounter", "--quiet --single --aggregate " + std::to_string(pop.aggregates[0].id) +
+                                         " --duration 1 --config run.json --snapshot s1.h5 --out single.h5", t.d);
+  ASSERT_EQ(s.code, 0) << s.err;
+  EXPECT_EQ(shearagg::read_encounter(t.d + "/single.h5").outcome, "miss");
+}
+
+TEST(DemTool, NumericalFailureExitsFiveWithADumpAndNoResult) {
+  Dir t("dem-tool-fail", R"({"config_version": 1, "seed": 4, "system": {"n0": 6}, "dem": {"max_steps": 3}})");
+  auto r = run_tool("dem-encounter", "--quiet --config run.json --snapshot s0.h5 --event e0.json --out r0.h5", t.d);
+  EXPECT_EQ(r.code, 5) << r.err;
+  EXPECT_EQ(r.err.rfind("dem-encounter: numerical failure", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("max_steps"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(t.d + "/r0.h5"));
+  EXPECT_TRUE(fs::exists(t.d + "/r0.h5.failed.json"));
+}
