@@ -44,7 +44,7 @@ case "$cmd" in
   run)
     setup; build build Release
     config="${1:-config/quick.yaml}"
-    exec snakemake --snakefile workflow/Snakefile --configfile "$config" --cores "$JOBS" \
+    exec snakemake --snakefile workflow/Snakefile --configfile "$config" --cores "$JOBS" --rerun-incomplete \
       --config "bin_dir=$ROOT/build/tools" python="$SHEARAGG_PYTHON" ;;
   bench)
     setup; build build Release
