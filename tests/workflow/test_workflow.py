@@ -8,8 +8,7 @@ CHECK is one of
   lint     snakemake --lint reports nothing
   schema   bad configs are rejected at start with a message naming the file and the key
   e2e      tiny end-to-end run with the ballistic resolver (tiny_ballistic.yaml)
-  e2e-dem  the same with the Stokesian DEM for a few events (tiny_dem.yaml); exits 77 (CTest
-           "skipped") with a message while dem-encounter reports the model "not available yet"
+  e2e-dem  the same with the Stokesian DEM for a few events (tiny_dem.yaml)
   resume   a run interrupted twice in mid-segment (SIGINT, then SIGKILL) and restarted ends with
            exactly the result of an uninterrupted run; finished segments are not recomputed
 Exit 0 = pass, 1 = fail, 77 = skipped.
@@ -321,7 +320,7 @@ def t_e2e(c):
 
 
 def t_e2e_dem(c):
-    # Probe the DEM on a real event: skip only while it says "not available yet".
+    # Probe the DEM on a real event first, so a broken DEM fails with its own message.
     d = c.fresh("e2e_dem")
     cfgj = os.path.join(d, "probe.json")
     json.dump({"config_version": 1, "population": "A", "seed": 1, "system": {"n0": 4},
@@ -334,10 +333,6 @@ def t_e2e_dem(c):
         check(q.returncode == 0, f"{cmd[0]}: {q.stderr}")
     q = subprocess.run([b("dem-encounter"), "--config", cfgj, "--snapshot", s0, "--event", ev, "--out", out,
                         "--model", "stokesian", "--quiet"], capture_output=True, text=True, timeout=1800)
-    if q.returncode != 0 and "not available yet" in q.stderr:
-        print(f"SKIPPED: the Stokesian DEM is not available yet (dem-encounter: {q.stderr.strip()}); "
-              "this test runs unchanged once it is")
-        return SKIP
     check(q.returncode == 0, f"dem-encounter --model stokesian failed: {q.stderr}")
     cfg = load_cfg("tiny_dem.yaml")
     t0 = time.time()
