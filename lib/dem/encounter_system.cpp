@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <numeric>
 
+#include "contact/springs.hpp"
 #include "core/error.hpp"
 #include "core/rng.hpp"
 #include "population/geometry.hpp"
@@ -39,10 +40,12 @@ Bond new_bond(const std::vector<Vec3>& x, int p, int q, bool springs) {
   b.q = std::max(p, q);
   b.has_springs = springs;
   if (springs) {
-    const Vec3 n = (x[static_cast<size_t>(b.q)] - x[static_cast<size_t>(b.p)]).normalized();
-    b.rod_p = n;
-    b.rod_q = -n;
-    b.torsion = 0;
+    // The creation rule of MODEL.md 4.3 lives in lib/contact (unstrained springs).
+    const contact::SpringState st =
+        contact::spring_at_creation((x[static_cast<size_t>(b.q)] - x[static_cast<size_t>(b.p)]).normalized());
+    b.rod_p = st.rod_a;
+    b.rod_q = st.rod_b;
+    b.torsion = st.torsion;
   }
   return b;
 }
