@@ -123,19 +123,13 @@ FractalFit fit_fractal(const std::vector<FitPoint>& pts, const FractalFitOptions
   out.se_ln_k_f = f.se_intercept;
 
   std::vector<double> bx, by;
-  // Bootstrap over aggregates: n points drawn with replacement from all points.
-  {
+  // One percentile bootstrap: `resample(r)` fills bx, by from replicate b's stream.
+  auto bootstrap = [&](StreamPurpose purpose, Interval& d_f_ci, Interval& k_f_ci, auto resample) {
     std::vector<double> df, lk;
     std::int64_t skipped = 0;
     for (int b = 0; b < opt.n_bootstrap; ++b) {
-      Rng r(opt.seed, static_cast<std::uint64_t>(b), kBootAggregates);
-      bx.resize(n);
-      by.resize(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        const std::size_t k = bounded(r, n);
-        bx[i] = x[k];
-        by[i] = y[k];
-      }
+      Rng r(opt.seed, static_cast<std::uint64_t>(b), purpose);
+      resample(r);
       if (auto g = try_fit(bx, by)) {
         df.push_back(g->slope);
         lk.push_back(g->intercept);
@@ -143,20 +137,27 @@ FractalFit fit_fractal(const std::vector<FitPoint>& pts, const FractalFitOptions
         ++skipped;
       }
     }
-    percentile_interval(df, opt.confidence, out.d_f_ci_aggregates);
-    percentile_interval(lk, opt.confidence, out.k_f_ci_aggregates);
-    out.d_f_ci_aggregates.replicates_used = out.k_f_ci_aggregates.replicates_used = static_cast<std::int64_t>(df.size());
-    out.d_f_ci_aggregates.replicates_skipped = out.k_f_ci_aggregates.replicates_skipped = skipped;
-  }
+    percentile_interval(df, opt.confidence, d_f_ci);
+    percentile_interval(lk, opt.confidence, k_f_ci);
+    d_f_ci.replicates_used = k_f_ci.replicates_used = static_cast<std::int64_t>(df.size());
+    d_f_ci.replicates_skipped = k_f_ci.replicates_skipped = skipped;
+  };
+  // Bootstrap over aggregates: n points drawn with replacement from all points.
+  bootstrap(kBootAggregates, out.d_f_ci_aggregates, out.k_f_ci_aggregates, [&](Rng& r) {
+    bx.resize(n);
+    by.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t k = bounded(r, n);
+      bx[i] = x[k];
+      by[i] = y[k];
+    }
+  });
   // Bootstrap over realizations: G whole realizations drawn with replacement, pooled.
   const std::size_t G = groups.size();
   if (G >= 2) {
     std::vector<const std::vector<std::size_t>*> gi;
     for (const auto& kv : groups) gi.push_back(&kv.second);
-    std::vector<double> df, lk;
-    std::int64_t skipped = 0;
-    for (int b = 0; b < opt.n_bootstrap; ++b) {
-      Rng r(opt.seed, static_cast<std::uint64_t>(b), kBootRealizations);
+    bootstrap(kBootRealizations, out.d_f_ci_realizations, out.k_f_ci_realizations, [&](Rng& r) {
       bx.clear();
       by.clear();
       for (std::size_t g = 0; g < G; ++g)
@@ -164,17 +165,7 @@ FractalFit fit_fractal(const std::vector<FitPoint>& pts, const FractalFitOptions
           bx.push_back(x[k]);
           by.push_back(y[k]);
         }
-      if (auto h = try_fit(bx, by)) {
-        df.push_back(h->slope);
-        lk.push_back(h->intercept);
-      } else {
-        ++skipped;
-      }
-    }
-    percentile_interval(df, opt.confidence, out.d_f_ci_realizations);
-    percentile_interval(lk, opt.confidence, out.k_f_ci_realizations);
-    out.d_f_ci_realizations.replicates_used = out.k_f_ci_realizations.replicates_used = static_cast<std::int64_t>(df.size());
-    out.d_f_ci_realizations.replicates_skipped = out.k_f_ci_realizations.replicates_skipped = skipped;
+    });
   }
   // k_f = exp(ln k_f) is monotonic, so its percentile interval is exp of ln k_f's.
   for (Interval* iv : {&out.k_f_ci_aggregates, &out.k_f_ci_realizations})
