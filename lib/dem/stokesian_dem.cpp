@@ -33,6 +33,7 @@ hydro::HydroParams hydro_params(const RunConfig& cfg) {
   // Full correction up to 2/3 of the range (at most 2a, the module's default), C2 taper beyond.
   p.lubrication_full_gap = std::min(2.0, 2.0 * p.lubrication_range / 3.0);
   p.refresh_fraction = cfg.hydro.far_field_refresh;
+  p.stresslets = false;  // the DEM needs velocities only
   return p;
 }
 
@@ -47,6 +48,24 @@ VecX undisturbed(const std::vector<Vec3>& x) {
 }
 
 bool finite(const VecX& v) { return v.allFinite(); }
+
+// Factorization of the symmetric stage matrix: Cholesky when positive definite (half
+// the cost of LU), partial-pivoting LU otherwise.
+class StageSolver {
+ public:
+  explicit StageSolver(const MatX& A) : llt_(A) {
+    if (llt_.info() != Eigen::Success) {
+      lu_.compute(A);
+      use_lu_ = true;
+    }
+  }
+  VecX solve(const VecX& b) const { return use_lu_ ? VecX(lu_.solve(b)) : VecX(llt_.solve(b)); }
+
+ private:
+  Eigen::LLT<MatX> llt_;
+  Eigen::PartialPivLU<MatX> lu_;
+  bool use_lu_ = false;
+};
 
 class Engine {
  public:
@@ -119,6 +138,7 @@ class Engine {
     for (const auto& c : contacts_.pairs()) sys_.bonds.push_back(contact::bond_from_contact(c, c.a, c.b));
     rep_.simulated_time = t_;
     rep_.far_field_builds = hs_.reuse_stats().far_field_builds;
+    rep_.far_field_rotations = hs_.reuse_stats().far_field_rotations;
     rep_.wall_seconds = std::chrono::duration<double>(Clock::now() - wall0).count();
   }
 
@@ -161,12 +181,18 @@ class Engine {
       b0_ = R_ * undisturbed(x_) + f_ + rfe_;
       hydro_current_ = true;
     }
+    // Stage matrix A = R - gamma h sym(J_c): the W-method's Jacobian approximation is
+    // R^-1 sym(J_c). Left out, measured to change neither accuracy nor step counts
+    // (docs/dem.md): the shear advection G = dV_inf/dX (nilpotent, rate gammadot: not
+    // stiff) and the antisymmetric part of the population-B spring blocks (E13-E14 are a
+    // gradient up to O(|xi|/2a)). A is then symmetric, and positive definite unless an
+    // attractive vdW pair is stiffer than its resistance over gamma h: Cholesky, with LU
+    // as the fallback.
     MatX A = R_;
-    // A = R - gamma h (R G + J_c); G = dV_inf/dX has one entry per particle: du_z/dy = 1.
     const double gh = kGammaRos2 * h;
-    for (int b = 0; b < n_; ++b) A.col(6 * b + 1) -= gh * R_.col(6 * b + 2);
     jac_.add_to(A, -gh);
-    Eigen::PartialPivLU<MatX> lu(A);
+    A = (0.5 * (A + A.transpose())).eval();
+    const StageSolver lu(A);
     const VecX k1 = lu.solve(b0_);
     if (!finite(k1)) numerical("non-finite stage 1 of the implicit step");
     // Stage point y_n + h k1 (rods turned with it); guard the vdW singularity there.
@@ -215,17 +241,24 @@ class Engine {
     if (!(e <= 1.0)) return reject(h * std::max(0.2, 0.9 / std::sqrt(std::max(e, 1e-300))), which);
     ++rep_.limited_by[static_cast<size_t>(which)];
     accept(xn, theta, h);
+    // No growth right after a rejection (Hairer, Norsett & Wanner I.II.4).
+    const double grow_max = after_reject_ ? 1.0 : 4.0;
+    after_reject_ = false;
     const double grow = e > 0 ? 0.9 / std::sqrt(e) : 4.0;
-    return std::min(s_.dt_max, h * std::min(4.0, std::max(0.2, grow)));
+    return std::min(s_.dt_max, h * std::min(grow_max, std::max(0.2, grow)));
   }
 
   // The JKR normal force of pairs in contact is the stiff part of the problem
-  // (relaxation ~1e-7 s). At the stage point it is replaced by its linearization about
-  // y_n, F(y_n) + K (dx_b - dx_a): the straight stage move lengthens a rotating bond by
-  // its chord, O((Omega h)^2 r), and the nonlinear force would turn that geometric error
-  // into a large force pulse on the stiff mode (and, through the hydrodynamic coupling,
-  // on the slow ones). The next step evaluates the full nonlinear force again, so the
-  // bond length is restored; the Rosenbrock order for a linear stiff part is kept.
+  // (relaxation ~1e-7 s). At the stage point its magnitude is replaced by its
+  // linearization about y_n in the normal displacement, F(h_n) + dF/dh n_n.(dx_b - dx_a),
+  // and it acts along the stage point's own normal n*: the straight stage move lengthens
+  // a rotating bond by its chord, O((Omega h)^2 r), and the nonlinear force would turn
+  // that geometric error into a large force pulse on the stiff mode (and, through the
+  // hydrodynamic coupling, on the slow ones). The direction must turn with the pair: a
+  // loaded contact whose force kept the direction n_n would push its particles sideways
+  // by F (n* - n_n) = O(F Omega h), a first-order error in f at the stage point
+  // (measured: 3-6x more steps at equal accuracy, docs/dem.md). The next step evaluates
+  // the full nonlinear force again, so the bond length is restored.
   void linearize_contacts(const std::vector<Vec3>& xs, VecX& fs) const {
     for (const auto& c : contacts_.pairs()) {
       const Vec3 ds = xs[c.b] - xs[c.a];
@@ -237,8 +270,8 @@ class Engine {
       const Vec3 n0 = d0 / r0;
       const auto f0 = ff_.central_force(r0 - 2.0, true);
       const Vec3 dd = (xs[c.b] - x_[c.b]) - (xs[c.a] - x_[c.a]);
-      const Eigen::Matrix3d K = f0.slope * n0 * n0.transpose();  // as in normal_stiffness_only
-      const Vec3 flin = f0.force * n0 + K * dd;  // on b; positive force = repulsion along n_ab
+      // On b; positive force = repulsion along n_ab. Normal stiffness as in normal_stiffness_only.
+      const Vec3 flin = (f0.force + f0.slope * n0.dot(dd)) * ns;
       const Vec3 corr = flin - fnl * ns;
       fs.segment<3>(6 * c.b) += corr;
       fs.segment<3>(6 * c.a) -= corr;
@@ -282,6 +315,7 @@ class Engine {
   }
 
   double reject(double h_new, int why) {
+    after_reject_ = true;
     ++rep_.rejected;
     ++rep_.rejected_by[static_cast<size_t>(why)];
     return h_new;
@@ -437,6 +471,7 @@ class Engine {
   DemReport rep_;
   // Per-step cache (valid until a step is accepted).
   bool hydro_current_ = false;
+  bool after_reject_ = false;
   MatX R_;
   VecX rfe_, b0_, f_;
   contact::Jacobian jac_;
@@ -463,6 +498,7 @@ nlohmann::json DemReport::to_json() const {
           {"spring_yields", yields},
           {"min_gap_over_radius", min_gap_seen},
           {"far_field_builds", far_field_builds},
+          {"far_field_rotations", far_field_rotations},
           {"accepted_limited_by", {{"translation", limited_by[0]}, {"rotation", limited_by[1]}, {"gap", limited_by[2]}}},
           {"rejected_by",
            {{"translation", rejected_by[0]}, {"rotation", rejected_by[1]}, {"gap", rejected_by[2]},

@@ -53,7 +53,7 @@ struct DemReport {
   std::int64_t steps = 0, rejected = 0;
   int contacts_formed = 0, contacts_broken = 0, yields = 0;
   double min_gap_seen = 1e300;
-  long far_field_builds = 0;
+  long far_field_builds = 0, far_field_rotations = 0;
   // Implicit integrator: which error component limited accepted steps (translation,
   // rotation, gap) and why steps were rejected (same three, stage overlap, contact event).
   std::array<std::int64_t, 3> limited_by{};

@@ -3,6 +3,7 @@
 #include "hydro/far_field.hpp"
 
 #include <cmath>
+#include <vector>
 
 namespace shearagg::hydro {
 
@@ -93,5 +94,42 @@ PairScalars two_body_far_field_resistance(double s) {
 }
 
 PairScalars lubrication_scalars(double s) { return exact_resistance(s) - two_body_far_field_resistance(s); }
+
+namespace {
+struct LubricationTable {
+  static constexpr double u_min = -13.815510557964274;  // ln(1e-6)
+  static constexpr double u_max = 2.995732273553991;    // ln(20)
+  static constexpr double du = 0.02;
+  int n = 0;
+  std::vector<PairScalars> f, df;  // value and d/du at the nodes
+  LubricationTable() {
+    n = static_cast<int>(std::ceil((u_max - u_min) / du)) + 1;
+    f.resize(static_cast<size_t>(n));
+    df.resize(static_cast<size_t>(n));
+    const double eps = 1e-4;  // central difference: truncation ~eps^2/6, round-off ~1e-16/eps
+    for (int i = 0; i < n; ++i) {
+      const double u = u_min + i * du;
+      f[i] = lubrication_scalars(2.0 + std::exp(u));
+      df[i] = (lubrication_scalars(2.0 + std::exp(u + eps)) - lubrication_scalars(2.0 + std::exp(u - eps))) *
+              (0.5 / eps);
+    }
+  }
+};
+}  // namespace
+
+PairScalars lubrication_scalars_tabulated(double s) {
+  const double xi = s - 2.0;
+  if (!(xi >= 1e-6) || !(xi <= 20.0)) return lubrication_scalars(s);  // also rejects NaN there
+  static const LubricationTable T;
+  const double x = (std::log(xi) - LubricationTable::u_min) / LubricationTable::du;
+  const int i = std::min(std::max(static_cast<int>(x), 0), T.n - 2);
+  const double t = x - i, t2 = t * t, t3 = t2 * t;
+  const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + t, h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
+  const double d = LubricationTable::du;
+  PairScalars out;
+  for (size_t k = 0; k < out.v.size(); ++k)
+    out.v[k] = h00 * T.f[i].v[k] + h10 * d * T.df[i].v[k] + h01 * T.f[i + 1].v[k] + h11 * d * T.df[i + 1].v[k];
+  return out;
+}
 
 }  // namespace shearagg::hydro

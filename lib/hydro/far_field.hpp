@@ -31,6 +31,13 @@ PairScalars two_body_far_field_resistance(double s);
 // normalisation, without cut-off or taper.
 PairScalars lubrication_scalars(double s);
 
+// The same from a table built at first use (what StokesianSystem uses): cubic Hermite
+// interpolation in u = ln(s - 2) on a uniform grid (du = 0.02) for 1e-6 <= s - 2 <= 20,
+// node slopes by central differences of lubrication_scalars; the direct function
+// outside. Measured error at most 1e-7 of max(|value|, 1e-3), the level of round-off of
+// the direct difference (test ResistanceFunctions.LubricationTableInterpolation).
+PairScalars lubrication_scalars_tabulated(double s);
+
 // Extract the 22 resistance scalars (KK normalisation, radius 1, viscosity mu) from a
 // 22 x 22 grand resistance of a pair along +x in the per-particle [F, T, S] layout.
 PairScalars extract_pair_scalars(const Eigen::Matrix<double, 22, 22>& R, double viscosity);

@@ -32,6 +32,11 @@ struct HydroParams {
   // refresh_fraction * |r_ij|. 0 = rebuild at every set_positions (exact SD).
   // Lubrication is always current.
   double refresh_fraction = 0.0;
+  // Stresslets [choice of the caller]: false skips the stresslet-strain near-field
+  // blocks (R_SE) and the stresslet output of the solvers (Motion::stresslet is then
+  // empty and stresslets() is an error). The DEM needs only velocities; this makes the
+  // near-field assembly ~3x cheaper. Forces, torques and R_FE : E are unchanged.
+  bool stresslets = true;
 };
 
 }  // namespace shearagg::hydro

@@ -56,18 +56,68 @@ void StokesianSystem::validate(const std::vector<Eigen::Vector3d>& x) const {
     }
 }
 
-bool StokesianSystem::need_far_field_rebuild(const std::vector<Eigen::Vector3d>& x) {
-  if (!far_valid_ || static_cast<int>(x.size()) != n_ || x_ref_.size() != x.size()) return true;
-  if (p_.refresh_fraction <= 0) return true;
+namespace {
+double max_pair_change(const std::vector<Eigen::Vector3d>& x0, const std::vector<Eigen::Vector3d>& x1,
+                       const Eigen::Matrix3d& Q) {
   double worst = 0;
-  for (size_t i = 0; i < x.size(); ++i)
-    for (size_t j = i + 1; j < x.size(); ++j) {
-      const Eigen::Vector3d r0 = x_ref_[j] - x_ref_[i];
-      const Eigen::Vector3d r1 = x[j] - x[i];
-      worst = std::max(worst, (r1 - r0).norm() / r0.norm());
+  for (size_t i = 0; i < x1.size(); ++i)
+    for (size_t j = i + 1; j < x1.size(); ++j) {
+      const Eigen::Vector3d r0 = x0[j] - x0[i];
+      worst = std::max(worst, ((x1[j] - x1[i]) - Q * r0).norm() / r0.norm());
     }
-  stats_.last_max_change = worst;
-  return worst > p_.refresh_fraction;
+  return worst;
+}
+// Kabsch: the proper rotation Q minimizing sum_k |Q (x0_k - c0) - (x1_k - c1)|^2.
+Eigen::Matrix3d best_rotation(const std::vector<Eigen::Vector3d>& x0, const std::vector<Eigen::Vector3d>& x1) {
+  Eigen::Vector3d c0 = Eigen::Vector3d::Zero(), c1 = Eigen::Vector3d::Zero();
+  for (size_t k = 0; k < x1.size(); ++k) {
+    c0 += x0[k];
+    c1 += x1[k];
+  }
+  c0 /= static_cast<double>(x1.size());
+  c1 /= static_cast<double>(x1.size());
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+  for (size_t k = 0; k < x1.size(); ++k) H += (x0[k] - c0) * (x1[k] - c1).transpose();
+  if (!(H.norm() > 0)) return Eigen::Matrix3d::Identity();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  return svd.matrixV() * D * svd.matrixU().transpose();
+}
+}  // namespace
+
+// Keep (current rotation within half the allowance), turn to the best-fit rotation
+// (within the allowance), or rebuild. Either way the far field in use differs from the
+// exact one by at most refresh_fraction in every pair vector.
+StokesianSystem::FarFieldAction StokesianSystem::far_field_action(const std::vector<Eigen::Vector3d>& x,
+                                                                   Eigen::Matrix3d* Q) {
+  *Q = Q_;
+  if (!far_valid_ || static_cast<int>(x.size()) != n_ || x_ref_.size() != x.size()) return FarFieldAction::Rebuild;
+  if (p_.refresh_fraction <= 0) return FarFieldAction::Rebuild;
+  const double keep = max_pair_change(x_ref_, x, Q_);
+  stats_.last_max_change = keep;
+  if (keep <= 0.5 * p_.refresh_fraction) return FarFieldAction::Keep;
+  *Q = best_rotation(x_ref_, x);
+  const double turned = max_pair_change(x_ref_, x, *Q);
+  stats_.last_max_change = turned;
+  return turned <= p_.refresh_fraction ? FarFieldAction::Rotate : FarFieldAction::Rebuild;
+}
+
+void StokesianSystem::rotate_far_field(const Eigen::Matrix3d& Q) {
+  Q_ = Q;
+  rotated_ = !Q.isIdentity(0.0);
+  rfe_valid_ = false;
+  if (!rotated_) {
+    Rinf_uu_ = Rinf_ref_;
+    D5_.setIdentity();
+    return;
+  }
+  for (int q = 0; q < 5; ++q) D5_.col(q) = to_basis(Q * from_basis(Vec5::Unit(q)) * Q.transpose());
+  const int nb = 2 * n_;  // 3 x 3 blocks: U and Omega of every particle
+  for (int i = 0; i < nb; ++i)
+    for (int j = 0; j < nb; ++j)
+      Rinf_uu_.block<3, 3>(3 * i, 3 * j).noalias() = Q * Rinf_ref_.block<3, 3>(3 * i, 3 * j) * Q.transpose();
+  ++stats_.far_field_rotations;
 }
 
 void StokesianSystem::invalidate_far_field() {
@@ -80,14 +130,16 @@ void StokesianSystem::invalidate_far_field() {
 
 void StokesianSystem::set_positions(const std::vector<Eigen::Vector3d>& x) {
   validate(x);
-  const bool rebuild = need_far_field_rebuild(x);
+  Eigen::Matrix3d Q;
+  const FarFieldAction act = far_field_action(x, &Q);
   n_ = static_cast<int>(x.size());
   x_ = x;
-  if (rebuild) {
+  if (act == FarFieldAction::Rebuild) {
     build_far_field();
     stats_.last_max_change = 0;
   } else {
     ++stats_.far_field_reuses;
+    if (act == FarFieldAction::Rotate) rotate_far_field(Q);
   }
   build_lubrication();
   assemble_R_FU();
@@ -124,8 +176,13 @@ void StokesianSystem::build_far_field() {
   Rinf_uu_.setZero(n6, n6);
   Rinf_uu_.selfadjointView<Eigen::Lower>().rankUpdate(W.transpose());
   Rinf_uu_.triangularView<Eigen::StrictlyUpper>() = Rinf_uu_.transpose();
+  Rinf_ref_ = Rinf_uu_;
+  Q_.setIdentity();
+  D5_.setIdentity();
+  rotated_ = false;
   x_ref_ = x_;
   far_valid_ = true;
+  rfe_valid_ = false;
   ++stats_.far_field_builds;
 }
 
@@ -140,14 +197,20 @@ void StokesianSystem::build_lubrication() {
       if (h >= p_.lubrication_range) continue;
       const double w = taper((h - p_.lubrication_full_gap) / (p_.lubrication_range - p_.lubrication_full_gap));
       const double s_eff = 2.0 + std::max(h, p_.lubrication_cutoff);
-      const PairScalars L = lubrication_scalars(s_eff) * w;
+      const PairScalars L = lubrication_scalars_tabulated(s_eff) * w;
       const Eigen::Vector3d d = r / dist;
       LubPair lp;
       lp.a = i;
       lp.b = j;
-      lp.aa = pair_block(resistance_block_scalars(L, 0, a, mu), d, true);
-      lp.bb = pair_block(resistance_block_scalars(L, 0, a, mu), -d, true);
-      lp.ab = pair_block(resistance_block_scalars(L, 1, a, mu), d, false);
+      const bool M = p_.stresslets;
+      lp.aa = pair_block(resistance_block_scalars(L, 0, a, mu), d, true, M);
+      // bb is aa with d -> -d: the blocks odd in d (B, G and their transposes) change sign.
+      lp.bb = lp.aa;
+      lp.bb.block<3, 3>(3, 0) *= -1;  // B
+      lp.bb.block<3, 3>(0, 3) *= -1;  // B^T
+      lp.bb.block<5, 3>(6, 0) *= -1;  // G
+      lp.bb.block<3, 5>(0, 6) *= -1;  // G^T
+      lp.ab = pair_block(resistance_block_scalars(L, 1, a, mu), d, false, M);
       lub_.push_back(lp);
     }
 }
@@ -160,8 +223,16 @@ void StokesianSystem::assemble_R_FU() {
     R_FU_.block<6, 6>(6 * lp.a, 6 * lp.b) += lp.ab.topLeftCorner<6, 6>();
     R_FU_.block<6, 6>(6 * lp.b, 6 * lp.a) += lp.ab.topLeftCorner<6, 6>().transpose();
   }
-  R_llt_.compute(R_FU_);
-  if (R_llt_.info() != Eigen::Success) fail(ErrorKind::Numerical, "hydro: R_FU is not positive definite");
+  llt_valid_ = false;
+}
+
+const Eigen::LLT<Eigen::MatrixXd>& StokesianSystem::factor() const {
+  if (!llt_valid_) {
+    R_llt_.compute(R_FU_);
+    if (R_llt_.info() != Eigen::Success) fail(ErrorKind::Numerical, "hydro: R_FU is not positive definite");
+    llt_valid_ = true;
+  }
+  return R_llt_;
 }
 
 Eigen::Matrix3d StokesianSystem::shear_gradient(double gammadot) {
@@ -208,11 +279,22 @@ Eigen::VectorXd StokesianSystem::stresslets(const Eigen::VectorXd& U_Omega, doub
 
 Eigen::VectorXd StokesianSystem::far_field_resistance_apply(const Eigen::VectorXd& eps5,
                                                             const Eigen::VectorXd& du6) const {
+  // The factor is that of the reference configuration: turn the inputs back by Q^T,
+  // solve, turn the outputs by Q (rotate_far_field).
   Eigen::VectorXd v(11 * n_);
-  v.head(5 * n_) = eps5;
-  v.tail(6 * n_) = du6;
+  if (!rotated_) {
+    v.head(5 * n_) = eps5;
+    v.tail(6 * n_) = du6;
+  } else {
+    for (int k = 0; k < n_; ++k) v.segment<5>(5 * k) = D5_.transpose() * eps5.segment<5>(5 * k);
+    for (int k = 0; k < 2 * n_; ++k) v.segment<3>(5 * n_ + 3 * k) = Q_.transpose() * du6.segment<3>(3 * k);
+  }
   Mfac_.triangularView<Eigen::Lower>().solveInPlace(v);
   Mfac_.triangularView<Eigen::Lower>().transpose().solveInPlace(v);
+  if (rotated_) {
+    for (int k = 0; k < n_; ++k) v.segment<5>(5 * k) = (D5_ * v.segment<5>(5 * k)).eval();
+    for (int k = 0; k < 2 * n_; ++k) v.segment<3>(5 * n_ + 3 * k) = (Q_ * v.segment<3>(5 * n_ + 3 * k)).eval();
+  }
   return v;
 }
 
@@ -220,7 +302,13 @@ Eigen::VectorXd StokesianSystem::R_FE_E(const Eigen::Matrix3d& G) const {
   SHEARAGG_CHECK(n_ > 0, "set_positions first");
   const Eigen::VectorXd e = e_inf(G);
   // F^H = -R_uu dU - R_ue eps with eps = -E_inf, so R_FE : E_inf = R_ue e.
-  Eigen::VectorXd out = far_field_resistance_apply(e, Eigen::VectorXd::Zero(6 * n_)).tail(6 * n_);
+  const Vec5 e1 = e.head<5>();  // the same for every particle
+  if (!rfe_valid_ || e1 != rfe_e_) {
+    rfe_far_ = far_field_resistance_apply(e, Eigen::VectorXd::Zero(6 * n_)).tail(6 * n_);
+    rfe_e_ = e1;
+    rfe_valid_ = true;
+  }
+  Eigen::VectorXd out = rfe_far_;
   for (const LubPair& lp : lub_) {
     const Vec5 ea = e.segment<5>(5 * lp.a), eb = e.segment<5>(5 * lp.b);
     out.segment<6>(6 * lp.a) += lp.aa.block<6, 5>(0, 6) * ea + lp.ab.block<6, 5>(0, 6) * eb;
@@ -230,6 +318,7 @@ Eigen::VectorXd StokesianSystem::R_FE_E(const Eigen::Matrix3d& G) const {
 }
 
 Eigen::VectorXd StokesianSystem::stresslets_from_relative(const Eigen::VectorXd& dU, const Eigen::Matrix3d& G) const {
+  if (!p_.stresslets) return Eigen::VectorXd();  // not assembled (HydroParams::stresslets)
   const Eigen::VectorXd eps = -e_inf(G);
   // S_fluid = R_eu dU + R_ee eps; the particle stresslet is S = -S_fluid.
   Eigen::VectorXd Sf = far_field_resistance_apply(eps, dU).head(5 * n_);
@@ -245,12 +334,13 @@ Eigen::VectorXd StokesianSystem::stresslets_from_relative(const Eigen::VectorXd&
 
 Eigen::VectorXd StokesianSystem::stresslets(const Eigen::VectorXd& U_Omega, const Eigen::Matrix3d& G) const {
   SHEARAGG_CHECK(U_Omega.size() == 6 * n_, "velocity vector size");
+  if (!p_.stresslets) fail(ErrorKind::Internal, "hydro: stresslets requested from a system built without them (HydroParams::stresslets)");
   return stresslets_from_relative(U_Omega - undisturbed(G), G);
 }
 
 Eigen::VectorXd StokesianSystem::solve_resistance(const Eigen::VectorXd& b) const {
   SHEARAGG_CHECK(b.size() == 6 * n_, "right-hand side size");
-  return R_llt_.solve(b);
+  return factor().solve(b);
 }
 
 Eigen::VectorXd StokesianSystem::solve_shifted(const Eigen::MatrixXd& J, double dt, const Eigen::VectorXd& b) const {
@@ -267,7 +357,7 @@ Motion StokesianSystem::solve_free(const Eigen::VectorXd& F_T, const Eigen::Matr
   if (F_T.size() != 6 * n_) fail(ErrorKind::Input, "hydro: force/torque vector must have 6N entries");
   if (!F_T.allFinite()) fail(ErrorKind::Numerical, "hydro: non-finite forces or torques");
   // E18: R_FU (U - u_inf) = F^coll + R_FE : E_inf.
-  const Eigen::VectorXd dU = R_llt_.solve(F_T + R_FE_E(G));
+  const Eigen::VectorXd dU = factor().solve(F_T + R_FE_E(G));
   Motion m;
   m.U_Omega = dU + undisturbed(G);
   m.stresslet = stresslets_from_relative(dU, G);

@@ -41,9 +41,10 @@ struct RigidMotion {
 
 // Statistics of the reuse strategy.
 struct ReuseStats {
-  long far_field_builds = 0;    // full far-field assemblies + inversions
-  long far_field_reuses = 0;    // set_positions calls that kept the far field
-  double last_max_change = 0;   // max_ij |r_ij - r_ij(ref)| / |r_ij(ref)| at the last call
+  long far_field_builds = 0;     // full far-field assemblies + inversions
+  long far_field_reuses = 0;     // set_positions calls that kept the far field
+  long far_field_rotations = 0;  // reuses that turned it by the best-fit rotation
+  double last_max_change = 0;    // max_ij |r_ij - Q r_ij(ref)| / |r_ij(ref)| at the last call
 };
 
 class StokesianSystem {
@@ -54,7 +55,15 @@ class StokesianSystem {
 
   // Sets the configuration. Throws Error(Input) for an empty set, Error(Numerical)
   // for non-finite coordinates or a pair with gap < params.min_gap (units of a).
-  // Rebuilds the far field unless the reuse criterion allows keeping it.
+  // Rebuilds the far field unless the reuse criterion allows keeping it: with Q the
+  // rotation that best maps the reference configuration onto the new one (Kabsch, about
+  // the centroids), every pair vector must satisfy |r_ij - Q r_ij(ref)| <=
+  // refresh_fraction |r_ij(ref)| (the rotation in use is kept while that holds within half
+  // the fraction). The kept far field is turned by Q: the far-field
+  // grand mobility of a rigidly moved configuration is exactly the rotated one
+  // (M(Qx + t) = Q M(x) Q^T per particle, vectors by Q and stresslets by its 5 x 5
+  // representation), so a tumbling aggregate keeps its far field for as long as it
+  // stays rigid to within the fraction.
   void set_positions(const std::vector<Eigen::Vector3d>& x);
   // Forces a far-field rebuild at the next set_positions (or now if positions set).
   void invalidate_far_field();
@@ -62,7 +71,9 @@ class StokesianSystem {
   int size() const { return n_; }
   const std::vector<Eigen::Vector3d>& positions() const { return x_; }
 
-  // Dense 6N x 6N R_FU (symmetric positive definite).
+  // Dense 6N x 6N R_FU (symmetric positive definite). Its Cholesky factor is computed
+  // at the first solve that needs it (a caller that only uses the matrix, like the
+  // implicit DEM at the start of a step, does not pay for it).
   const Eigen::MatrixXd& R_FU() const { return R_FU_; }
   // The 6N vector R_FE : E_inf for shear rate gammadot.
   Eigen::VectorXd R_FE_E(double gammadot) const;
@@ -108,7 +119,9 @@ class StokesianSystem {
     Block11 aa, ab, bb;  // resistance blocks in the per-particle [F,T,S] x [U,Omega,-E] layout
   };
   void validate(const std::vector<Eigen::Vector3d>& x) const;
-  bool need_far_field_rebuild(const std::vector<Eigen::Vector3d>& x);
+  enum class FarFieldAction { Keep, Rotate, Rebuild };
+  FarFieldAction far_field_action(const std::vector<Eigen::Vector3d>& x, Eigen::Matrix3d* Q);
+  void rotate_far_field(const Eigen::Matrix3d& Q);
   void build_far_field();
   void build_lubrication();
   void assemble_R_FU();
@@ -122,11 +135,22 @@ class StokesianSystem {
   int n_ = 0;
   std::vector<Eigen::Vector3d> x_, x_ref_;
   bool far_valid_ = false;
-  Eigen::MatrixXd Mfac_;      // Cholesky factor (lower) of the permuted grand mobility [S; FT]
-  Eigen::MatrixXd Rinf_uu_;   // 6N x 6N far-field resistance (Schur complement inverse)
+  Eigen::MatrixXd Mfac_;      // Cholesky factor (lower) of the permuted grand mobility [S; FT] at x_ref_
+  Eigen::MatrixXd Rinf_ref_;  // 6N x 6N far-field resistance (Schur complement inverse) at x_ref_
+  Eigen::MatrixXd Rinf_uu_;   // the same turned to the current configuration: Q Rinf_ref Q^T
+  Eigen::Matrix3d Q_ = Eigen::Matrix3d::Identity();            // x_ref_ frame -> current frame
+  Eigen::Matrix<double, 5, 5> D5_ = Eigen::Matrix<double, 5, 5>::Identity();  // Q on stresslet 5-vectors
+  bool rotated_ = false;
   std::vector<LubPair> lub_;
+  const Eigen::LLT<Eigen::MatrixXd>& factor() const;  // Cholesky of R_FU_, computed on demand
   Eigen::MatrixXd R_FU_;
-  Eigen::LLT<Eigen::MatrixXd> R_llt_;
+  mutable Eigen::LLT<Eigen::MatrixXd> R_llt_;
+  mutable bool llt_valid_ = false;
+  // Far-field part of R_FE : E_inf for the strain rate rfe_e_ (valid until the far field
+  // is rebuilt: it depends on nothing else).
+  mutable Eigen::VectorXd rfe_far_;
+  mutable Vec5 rfe_e_ = Vec5::Zero();
+  mutable bool rfe_valid_ = false;
   ReuseStats stats_;
 };
 

@@ -46,7 +46,7 @@ Eigen::Matrix3d from_basis(const Vec5& c) {
   return S;
 }
 
-Block11 pair_block(const BlockScalars& c, const Eigen::Vector3d& d, bool self_block) {
+Block11 pair_block(const BlockScalars& c, const Eigen::Vector3d& d, bool self_block, bool with_M) {
   const auto& Bas = stresslet_basis();
   const Eigen::Matrix3d dd = d * d.transpose();
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
@@ -75,6 +75,15 @@ Block11 pair_block(const BlockScalars& c, const Eigen::Vector3d& d, bool self_bl
   const Eigen::Matrix<double, 5, 3> G = Bas * G9, H = Bas * H9;
   K.block<5, 3>(6, 0) = G;
   K.block<5, 3>(6, 3) = H;
+  if (self_block) {
+    K.block<3, 3>(0, 3) = B.transpose();
+    K.block<3, 5>(0, 6) = G.transpose();
+  } else {
+    K.block<3, 3>(0, 3) = -B.transpose();
+    K.block<3, 5>(0, 6) = -G.transpose();
+  }
+  K.block<3, 5>(3, 6) = H.transpose();
+  if (!with_M) return K;
   // M (KK 11.3): d0, d1, d2 as a 9 x 9 map, projected to 5 x 5.
   Eigen::Matrix<double, 9, 9> M9;
   for (int i = 0; i < 3; ++i)
@@ -90,14 +99,6 @@ Block11 pair_block(const BlockScalars& c, const Eigen::Vector3d& d, bool self_bl
           M9(3 * i + j, 3 * k + l) = c.xm * d0 + c.ym * d1 + c.zm * d2;
         }
   K.block<5, 5>(6, 6) = Bas * M9 * Bas.transpose();
-  if (self_block) {
-    K.block<3, 3>(0, 3) = B.transpose();
-    K.block<3, 5>(0, 6) = G.transpose();
-  } else {
-    K.block<3, 3>(0, 3) = -B.transpose();
-    K.block<3, 5>(0, 6) = -G.transpose();
-  }
-  K.block<3, 5>(3, 6) = H.transpose();
   return K;
 }
 

@@ -39,6 +39,8 @@ struct BlockScalars {
   double xa = 0, ya = 0, yb = 0, xc = 0, yc = 0, xg = 0, yg = 0, yh = 0, xm = 0, ym = 0, zm = 0;
 };
 
-Block11 pair_block(const BlockScalars& c, const Eigen::Vector3d& d, bool self_block);
+// with_M = false leaves the stresslet-strain block M at zero (not needed for forces,
+// torques and R_FE : E; it is most of the cost).
+Block11 pair_block(const BlockScalars& c, const Eigen::Vector3d& d, bool self_block, bool with_M = true);
 
 }  // namespace shearagg::hydro

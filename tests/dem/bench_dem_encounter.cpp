@@ -1,7 +1,8 @@
 // Benchmark (issue 5): wall time and step count of one full encounter (E20 duration)
 // with the default integrator, for N = 2, ~10 and ~50 particles, populations A and B,
 // and the explicit reference (E19) timed over a measured fraction and extrapolated.
-// Usage: bench_dem_encounter [max_particles=60] [tol=config default] [n_rot=8] [min_particles=0] [fraction=1]
+// Usage: bench_dem_encounter [max_particles=60] [tol=config default] [n_rot=8] [min_particles=0] [fraction=1] [reference=1]
+// reference=0 times the explicit reference over 1e-4/gammadot only (for profiling the default).
 // fraction < 1 simulates that fraction of the E20 duration with the implicit integrator and
 // extrapolates its steps and wall time linearly (marked with ~ in the table).
 // Prints a Markdown table (docs/performance.md).
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   const double n_rot = argc > 3 ? std::atof(argv[3]) : 8.0;
   const int min_n = argc > 4 ? std::atoi(argv[4]) : 0;
   const double fraction = argc > 5 ? std::atof(argv[5]) : 1.0;
+  const bool with_reference = argc > 6 ? std::atoi(argv[6]) != 0 : true;
   struct Case {
     int ni, nj;
   };
@@ -48,6 +50,7 @@ int main(int argc, char** argv) {
       const double duration = dem::encounter_duration(ev, n_rot);
       auto sys = base;
       const auto rep = dem::simulate(sys, fraction * duration, cfg, s);
+      std::fprintf(stderr, "%s %d+%d: %s\n", pop, c.ni, c.nj, rep.to_json().dump().c_str());
       std::string oc;
       dem::split_components(sys, &oc);
       // Explicit reference over 0.02/gammadot from the start (far approach: E19's c = 5
@@ -56,7 +59,7 @@ int main(int argc, char** argv) {
       auto ref = base;
       dem::DemSettings se = s;
       se.integrator = "explicit-paper";
-      const double frac_t = 0.02;
+      const double frac_t = with_reference ? 0.02 : 1e-4;
       const auto t0 = std::chrono::steady_clock::now();
       const auto rr = dem::simulate(ref, frac_t, cfg, se);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

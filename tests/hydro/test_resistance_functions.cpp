@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "core/error.hpp"
 #include "hydro/far_field.hpp"
@@ -206,4 +207,30 @@ TEST(ResistanceFunctions, BadSeparationIsAnError) {
   EXPECT_THROW(exact_resistance(2.0), shearagg::Error);
   EXPECT_THROW(exact_resistance(std::nan("")), shearagg::Error);
   EXPECT_THROW(exact_resistance(1.5), shearagg::Error);
+}
+
+// The tabulated near-field scalars used by StokesianSystem against the direct
+// evaluation (an identity up to the interpolation error): 4001 log-spaced gaps
+// 1e-6 <= s - 2 <= 20, so node midpoints (where cubic Hermite error peaks) are covered.
+// Measured worst: 1.0e-7 of max(|value|, 1e-3), near s = 4.4 where the scalars are
+// ~1e-3 while exact and two-body far field are O(1) each, so the direct difference
+// itself carries ~1e-10 of round-off. Bound 2e-7 of max(|value|, 1e-3) (the floor is
+// 1e-3 of the isolated-sphere value): 500x below the 1e-4 accuracy MODEL.md asks of the
+// functions.
+TEST(ResistanceFunctions, LubricationTableInterpolation) {
+  double worst = 0;
+  for (int i = 0; i <= 4000; ++i) {
+    const double u = std::log(1e-6) + (std::log(20.0) - std::log(1e-6)) * i / 4000.0;
+    const double s = 2.0 + std::exp(u);
+    const PairScalars d = lubrication_scalars(s), t = lubrication_scalars_tabulated(s);
+    for (size_t k = 0; k < d.v.size(); ++k) {
+      const double err = std::abs(t.v[k] - d.v[k]) / std::max(std::abs(d.v[k]), 1e-3);
+      worst = std::max(worst, err);
+      EXPECT_LE(err, 2e-7) << "scalar " << k << " at s = " << s;
+    }
+  }
+  std::printf("worst relative interpolation error %.2e\n", worst);
+  // Outside the table the direct function is used.
+  EXPECT_EQ(lubrication_scalars_tabulated(30.0).v, lubrication_scalars(30.0).v);
+  EXPECT_THROW(lubrication_scalars_tabulated(2.0), shearagg::Error);
 }

@@ -199,6 +199,40 @@ TEST(Structure, ReuseCriterion) {
   EXPECT_LT(rel, 1e-2);
 }
 
+// Rotated reuse is exact for a rigid motion: the far-field grand mobility of Q x + t is
+// Q M(x) Q^T (frame covariance), so a far field kept from x and turned by the Kabsch
+// rotation must equal a fresh build at Q x + t: R_FU, R_FE : E, velocities and
+// stresslets to round-off (1e-10 relative: the fresh and the turned matrices are
+// computed along different paths, each to ~1e-13; the stage factorizations amplify it
+// by at most the conditioning, ~1e3 here).
+TEST(Structure, RotatedReuseIsExactForRigidMotion) {
+  HydroParams p;
+  p.refresh_fraction = 0.01;
+  StokesianSystem sys(p), fresh(p);
+  auto x = random_cluster(6, 5);
+  sys.set_positions(x);
+  const Eigen::Matrix3d Q = Eigen::AngleAxisd(0.7, V3(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
+  for (auto& v : x) v = Q * v + V3(0.4, -1.1, 2.0);
+  sys.set_positions(x);
+  fresh.set_positions(x);
+  EXPECT_EQ(sys.reuse_stats().far_field_builds, 1);
+  EXPECT_EQ(sys.reuse_stats().far_field_rotations, 1);
+  EXPECT_LT(sys.reuse_stats().last_max_change, 1e-12);
+  const auto rel = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); };
+  EXPECT_LT(rel(sys.R_FU(), fresh.R_FU()), 1e-10);
+  EXPECT_LT(rel(sys.R_FE_E(1.0), fresh.R_FE_E(1.0)), 1e-10);
+  Eigen::VectorXd F = Eigen::VectorXd::Zero(36);
+  F[3] = 1.0;  // a torque on particle 0 and a force on particle 4
+  F[6 * 4 + 1] = -2.0;
+  const Motion a = sys.solve_free(F, 1.0), b = fresh.solve_free(F, 1.0);
+  EXPECT_LT(rel(a.U_Omega, b.U_Omega), 1e-10);
+  EXPECT_LT(rel(a.stresslet, b.stresslet), 1e-10);
+  // A deformation beyond the fraction still rebuilds.
+  x[3] += V3(0.2, 0, 0);
+  sys.set_positions(x);
+  EXPECT_EQ(sys.reuse_stats().far_field_builds, 2);
+}
+
 TEST(BadInput, ErrorsNotCrashes) {
   StokesianSystem sys;
   EXPECT_THROW(sys.set_positions({}), shearagg::Error);
