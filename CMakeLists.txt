@@ -34,6 +34,11 @@ if(SHEARAGG_WERROR)
 endif()
 if(SHEARAGG_NATIVE)
   target_compile_options(shearagg_options INTERFACE -march=native)
+  # GCC 12 reports false -Wmaybe-uninitialized inside Eigen's AVX/AVX-512 kernels
+  # (avxintrin.h, avx512fintrin.h); it would stop -Werror builds.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(shearagg_options INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()
 if(SHEARAGG_SANITIZE)
   target_compile_options(shearagg_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -241,7 +241,8 @@ class Engine {
     if (!(e <= 1.0)) return reject(h * std::max(0.2, 0.9 / std::sqrt(std::max(e, 1e-300))), which);
     ++rep_.limited_by[static_cast<size_t>(which)];
     accept(xn, theta, h);
-    // No growth right after a rejection (Hairer, Norsett & Wanner I.II.4).
+    // No growth right after a rejection (Hairer, Norsett & Wanner I, II.4). A PI
+    // controller (Gustafsson) was measured: fewer rejections but as many attempts.
     const double grow_max = after_reject_ ? 1.0 : 4.0;
     after_reject_ = false;
     const double grow = e > 0 ? 0.9 / std::sqrt(e) : 4.0;

@@ -11,11 +11,12 @@
 //    as published: the yardstick (of order 1e8 steps per encounter).
 //  - "implicit" (default): the two-stage Rosenbrock (W-)method ROS2 (Verwer, Spee, Blom &
 //    Hundsdorfer 1999, gamma = 1 + 1/sqrt 2, L-stable, second order for any Jacobian
-//    approximation) with the stage matrix A = R - gamma h (R G + J_c), J_c the analytic
-//    Jacobian of the colloidal forces and G = dV_inf/dX; the hydrodynamic resistance is
-//    frozen within a step. Embedded first-order error estimate with step-size control,
-//    and event location: a step that would carry a pair more than event_tol past a
-//    contact switch (h = 0 on approach, h = h_po on separation) is shortened.
+//    approximation) with the stage matrix A = R - gamma h sym(J_c), J_c the analytic
+//    Jacobian of the colloidal forces (normal stiffness only for pairs in contact); the
+//    hydrodynamics is re-evaluated at the stage point. Embedded first-order error
+//    estimate with step-size control, and event location: a step that would carry a pair
+//    more than event_tol past a contact switch (h = 0 on approach, h = h_po on
+//    separation) is shortened.
 // Internal units (core/units.hpp); gammadot = 1.
 #pragma once
 #include <array>

@@ -86,7 +86,7 @@ Eigen::Matrix3d best_rotation(const std::vector<Eigen::Vector3d>& x0, const std:
 }
 }  // namespace
 
-// Keep (current rotation within half the allowance), turn to the best-fit rotation
+// Keep (the rotation in use still within the allowance), turn to the best-fit rotation
 // (within the allowance), or rebuild. Either way the far field in use differs from the
 // exact one by at most refresh_fraction in every pair vector.
 StokesianSystem::FarFieldAction StokesianSystem::far_field_action(const std::vector<Eigen::Vector3d>& x,
@@ -96,7 +96,7 @@ StokesianSystem::FarFieldAction StokesianSystem::far_field_action(const std::vec
   if (p_.refresh_fraction <= 0) return FarFieldAction::Rebuild;
   const double keep = max_pair_change(x_ref_, x, Q_);
   stats_.last_max_change = keep;
-  if (keep <= 0.5 * p_.refresh_fraction) return FarFieldAction::Keep;
+  if (keep <= p_.refresh_fraction) return FarFieldAction::Keep;
   *Q = best_rotation(x_ref_, x);
   const double turned = max_pair_change(x_ref_, x, *Q);
   stats_.last_max_change = turned;

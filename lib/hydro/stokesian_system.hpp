@@ -58,8 +58,8 @@ class StokesianSystem {
   // Rebuilds the far field unless the reuse criterion allows keeping it: with Q the
   // rotation that best maps the reference configuration onto the new one (Kabsch, about
   // the centroids), every pair vector must satisfy |r_ij - Q r_ij(ref)| <=
-  // refresh_fraction |r_ij(ref)| (the rotation in use is kept while that holds within half
-  // the fraction). The kept far field is turned by Q: the far-field
+  // refresh_fraction |r_ij(ref)| (the rotation in use is kept while that holds for it,
+  // and replaced by the best fit when not). The kept far field is turned by Q: the far-field
   // grand mobility of a rigidly moved configuration is exactly the rotated one
   // (M(Qx + t) = Q M(x) Q^T per particle, vectors by Q and stresslets by its 5 x 5
   // representation), so a tumbling aggregate keeps its far field for as long as it

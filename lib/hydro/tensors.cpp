@@ -53,26 +53,30 @@ Block11 pair_block(const BlockScalars& c, const Eigen::Vector3d& d, bool self_bl
   Block11 K = Block11::Zero();
   K.block<3, 3>(0, 0) = c.xa * dd + c.ya * (I - dd);
   K.block<3, 3>(3, 3) = c.xc * dd + c.yc * (I - dd);
+  // B_ij = yb eps_ijk d_k
   Eigen::Matrix3d B;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) {
-      double s = 0;
-      for (int k = 0; k < 3; ++k) s += eps(i, j, k) * d(k);
-      B(i, j) = c.yb * s;
-    }
+  B << 0, c.yb * d(2), -c.yb * d(1), -c.yb * d(2), 0, c.yb * d(0), c.yb * d(1), -c.yb * d(0), 0;
   K.block<3, 3>(3, 0) = B;
-  // G and H as 9 x 3 (row 3i+j), projected to 5 x 3.
-  Eigen::Matrix<double, 9, 3> G9, H9;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k) {
-        G9(3 * i + j, k) = c.xg * (d(i) * d(j) - kd(i, j) / 3.0) * d(k) +
-                           c.yg * (d(i) * kd(j, k) + d(j) * kd(i, k) - 2 * d(i) * d(j) * d(k));
-        double h = 0;
-        for (int l = 0; l < 3; ++l) h += eps(i, k, l) * d(l) * d(j) + eps(j, k, l) * d(l) * d(i);
-        H9(3 * i + j, k) = c.yh * h;
-      }
-  const Eigen::Matrix<double, 5, 3> G = Bas * G9, H = Bas * H9;
+  // G and H column by column: for fixed k, G_ijk and H_ijk are symmetric traceless
+  // 3 x 3 tensors, projected on the basis with sym5 (= stresslet_basis() applied to them):
+  //   G_.k = xg (d d^T - I/3) d_k + yg (d e_k^T + e_k d^T - 2 d_k d d^T),
+  //   H_.k = yh (a_k d^T + d a_k^T),  a_k = e_k x d  (eps_ikl d_l = (e_k x d)_i).
+  const double r3 = std::sqrt(3.0), r2 = std::sqrt(2.0);
+  const double p = (r3 + 1) / 2, q = (r3 - 1) / 2;
+  auto sym5 = [&](const Eigen::Matrix3d& S) {
+    Vec5 v;
+    v << p * S(0, 0) + q * S(1, 1), r2 * S(0, 1), q * S(0, 0) + p * S(1, 1), r2 * S(0, 2), r2 * S(1, 2);
+    return v;
+  };
+  Eigen::Matrix<double, 5, 3> G, H;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d ek = Eigen::Vector3d::Unit(k);
+    const Eigen::Matrix3d Gk = c.xg * d(k) * (dd - I / 3.0) + c.yg * (d * ek.transpose() + ek * d.transpose() - 2 * d(k) * dd);
+    const Eigen::Vector3d ak = ek.cross(d);
+    const Eigen::Matrix3d Hk = c.yh * (ak * d.transpose() + d * ak.transpose());
+    G.col(k) = sym5(Gk);
+    H.col(k) = sym5(Hk);
+  }
   K.block<5, 3>(6, 0) = G;
   K.block<5, 3>(6, 3) = H;
   if (self_block) {

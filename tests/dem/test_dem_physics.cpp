@@ -4,6 +4,8 @@
 // between populations A and B for monomers, and conservation.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <cmath>
 #include <filesystem>
 
@@ -83,13 +85,14 @@ TEST(DemPhysics, BondedDimerOfPopulationBTumblesLikeTheRigidDoublet) {
   if (angle - ref_angle > M_PI) angle -= 2 * M_PI;
   if (angle - ref_angle < -M_PI) angle += 2 * M_PI;
 
+  std::printf("doublet axis after %.1f/gammadot: %.5f rad, rigid-doublet reference %.5f rad\n", T, angle, ref_angle);
   // The reference turned by a large angle (it is not a trivial comparison).
   EXPECT_GT(std::abs(ref_angle), 1.0);
-  // 0.02 rad: the springs let the pair roll by (torque / spring stiffness) ~ 1e-3 rad,
-  // and the integrator's phase error at the default tolerance (1e-5) is 7e-3 rad here
-  // (measured: 0.15, 0.033, 0.0074, 0.0018 rad at tolerances 1e-3 ... 1e-6, converging
-  // on this reference).
-  EXPECT_NEAR(angle, ref_angle, 0.02);
+  // 5e-3 rad: the springs let the pair roll by (torque / spring stiffness) ~ 1e-3 rad,
+  // and the integrator's phase error at the default tolerance (1e-5) is 3.0e-4 rad here
+  // (measured 2026-12-12; 7.4e-3 rad before the stage-point contact force turned with
+  // the pair, docs/dem.md).
+  EXPECT_NEAR(angle, ref_angle, 5e-3);
   EXPECT_NEAR(e.x(), 0.0, 1e-6);  // stays in the shear plane by symmetry
 }
 
