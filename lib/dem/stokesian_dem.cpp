@@ -192,8 +192,8 @@ class Engine {
     const double gh = kGammaRos2 * h;
     jac_.add_to(A, -gh);
     A = (0.5 * (A + A.transpose())).eval();
-    const StageSolver lu(A);
-    const VecX k1 = lu.solve(b0_);
+    const StageSolver stage(A);
+    const VecX k1 = stage.solve(b0_);
     if (!finite(k1)) numerical("non-finite stage 1 of the implicit step");
     // Stage point y_n + h k1 (rods turned with it); guard the vdW singularity there.
     std::vector<Vec3> xs(x_), ths(static_cast<size_t>(n_));
@@ -214,7 +214,7 @@ class Engine {
     hs_.set_positions(xs);
     const VecX fstar = hs_.solve_free(fs, 1.0).U_Omega;
     const VecX b1 = R_ * (fstar - 2.0 * k1);
-    const VecX k2 = lu.solve(b1);
+    const VecX k2 = stage.solve(b1);
     if (!finite(k2)) numerical("non-finite stage 2 of the implicit step");
     const VecX step = h * (1.5 * k1 + 0.5 * k2);
     // Embedded first-order estimate y_high - (y_n + h k1), filtered through the stage
@@ -222,7 +222,7 @@ class Engine {
     // that stiff components in quasi-equilibrium (JKR normal mode, springs) do not
     // dictate the step.
     const VecX err_raw = 0.5 * h * (k1 + k2);
-    const VecX err = lu.solve(R_ * err_raw);
+    const VecX err = stage.solve(R_ * err_raw);
     std::vector<Vec3> xn(x_), theta(static_cast<size_t>(n_));
     for (int b = 0; b < n_; ++b) {
       xn[b] += step.segment<3>(6 * b);
@@ -258,7 +258,7 @@ class Engine {
   // hydrodynamic coupling, on the slow ones). The direction must turn with the pair: a
   // loaded contact whose force kept the direction n_n would push its particles sideways
   // by F (n* - n_n) = O(F Omega h), a first-order error in f at the stage point
-  // (measured: 3-6x more steps at equal accuracy, docs/dem.md). The next step evaluates
+  // (measured: 2.3-2.9x more steps for 8-30x larger errors, docs/dem.md). The next step evaluates
   // the full nonlinear force again, so the bond length is restored.
   void linearize_contacts(const std::vector<Vec3>& xs, VecX& fs) const {
     for (const auto& c : contacts_.pairs()) {

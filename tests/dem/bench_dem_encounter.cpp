@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   struct Case {
     int ni, nj;
   };
-  const Case cases[] = {{1, 1}, {9, 1}, {5, 5}, {45, 5}};
+  const Case cases[] = {{1, 1}, {9, 1}, {5, 5}, {45, 5}, {90, 10}};
   std::printf("| population | N (i + j) | outcome | implicit steps | implicit wall (s) | explicit steps/unit time | explicit s per unit time | explicit projected steps | explicit projected wall (s) | step ratio |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const char* pop : {"A", "B"}) {
