@@ -86,7 +86,7 @@ TEST(DemAgreement, ImplicitMatchesTheExplicitReferenceOnShortenedEncounters) {
       EXPECT_EQ(cross > 0, c.forms_contact) << pop << " " << c.name << ": the case does not test what it names";
       // Aim of issue 5: final positions within 1e-2 a.
       EXPECT_LT(d, 1e-2) << pop << " " << c.name;
-      // Issue 5's >= 1000x is for whole encounters (bench_dem_encounter: 2784-12178x,
+      // Issue 5's >= 1000x is for whole encounters (bench_dem_encounter: 1868-11806x,
       // docs/performance.md). These 0.6/gammadot windows are all transient (the JKR
       // relaxation of contacts built at gap 0, capture, a new bond), where the implicit
       // steps are shortest: measured 708-9677x; required 500x.
