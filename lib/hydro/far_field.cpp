@@ -2,6 +2,7 @@
 // far-field resistance used to build the near-field correction. MODEL.md section 3.
 #include "hydro/far_field.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -130,6 +131,35 @@ PairScalars lubrication_scalars_tabulated(double s) {
   for (size_t k = 0; k < out.v.size(); ++k)
     out.v[k] = h00 * T.f[i].v[k] + h10 * d * T.df[i].v[k] + h01 * T.f[i + 1].v[k] + h11 * d * T.df[i + 1].v[k];
   return out;
+}
+
+namespace {
+// C2 taper: 1 at x <= 0, 0 at x >= 1.
+inline double taper(double x) {
+  if (x <= 0) return 1.0;
+  if (x >= 1) return 0.0;
+  return 1.0 - x * x * x * (10 - 15 * x + 6 * x * x);
+}
+}  // namespace
+
+bool near_field_blocks(const HydroParams& p, const Eigen::Vector3d& r, Block11* aa, Block11* ab, Block11* bb) {
+  const double a = p.radius, mu = p.viscosity;
+  const double dist = r.norm();
+  const double h = dist / a - 2.0;
+  if (h >= p.lubrication_range) return false;
+  const double w = taper((h - p.lubrication_full_gap) / (p.lubrication_range - p.lubrication_full_gap));
+  const double s_eff = 2.0 + std::max(h, p.lubrication_cutoff);
+  const PairScalars L = lubrication_scalars_tabulated(s_eff) * w;
+  const Eigen::Vector3d d = r / dist;
+  *aa = pair_block(resistance_block_scalars(L, 0, a, mu), d, true, p.stresslets);
+  // bb is aa with d -> -d: the blocks odd in d (B, G and their transposes) change sign.
+  *bb = *aa;
+  bb->block<3, 3>(3, 0) *= -1;  // B
+  bb->block<3, 3>(0, 3) *= -1;  // B^T
+  bb->block<5, 3>(6, 0) *= -1;  // G
+  bb->block<3, 5>(0, 6) *= -1;  // G^T
+  *ab = pair_block(resistance_block_scalars(L, 1, a, mu), d, false, p.stresslets);
+  return true;
 }
 
 }  // namespace shearagg::hydro

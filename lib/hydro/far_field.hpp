@@ -7,6 +7,7 @@
 // (S = minus the particle stresslet of the bulk stress). The pair scalars are those of
 // MODEL.md section 3 with d from the responding particle to the source particle.
 #pragma once
+#include "hydro/params.hpp"
 #include "hydro/resistance_functions.hpp"
 #include "hydro/tensors.hpp"
 
@@ -41,5 +42,14 @@ PairScalars lubrication_scalars_tabulated(double s);
 // Extract the 22 resistance scalars (KK normalisation, radius 1, viscosity mu) from a
 // 22 x 22 grand resistance of a pair along +x in the per-particle [F, T, S] layout.
 PairScalars extract_pair_scalars(const Eigen::Matrix<double, 22, 22>& R, double viscosity);
+
+// Near-field blocks of one pair at centre offset r = x_b - x_a (E8, near field): the
+// tabulated lubrication scalars at s = 2 + max(h, lubrication_cutoff) (frozen below the
+// cut-off, MODEL.md section 3), times the C2 taper between lubrication_full_gap and
+// lubrication_range, as resistance blocks in the per-particle [F, T, S] x [U, Omega, -E]
+// layout: aa (a's self block), ab (a's row, b's column; the (b, a) block is ab^T), bb.
+// The stresslet-strain part is left at zero unless p.stresslets. Returns false (blocks
+// untouched) for a pair beyond lubrication_range.
+bool near_field_blocks(const HydroParams& p, const Eigen::Vector3d& r, Block11* aa, Block11* ab, Block11* bb);
 
 }  // namespace shearagg::hydro

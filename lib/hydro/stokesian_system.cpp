@@ -24,12 +24,6 @@ inline Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& r) {
   m << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
   return m;  // m w = r x w
 }
-// C2 taper: 1 at x <= 0, 0 at x >= 1.
-inline double taper(double x) {
-  if (x <= 0) return 1.0;
-  if (x >= 1) return 0.0;
-  return 1.0 - x * x * x * (10 - 15 * x + 6 * x * x);
-}
 }  // namespace
 
 StokesianSystem::StokesianSystem(HydroParams params) : p_(params) {
@@ -188,29 +182,12 @@ void StokesianSystem::build_far_field() {
 
 void StokesianSystem::build_lubrication() {
   lub_.clear();
-  const double a = p_.radius, mu = p_.viscosity;
   for (int i = 0; i < n_; ++i)
     for (int j = i + 1; j < n_; ++j) {
-      const Eigen::Vector3d r = x_[j] - x_[i];
-      const double dist = r.norm();
-      const double h = dist / a - 2.0;
-      if (h >= p_.lubrication_range) continue;
-      const double w = taper((h - p_.lubrication_full_gap) / (p_.lubrication_range - p_.lubrication_full_gap));
-      const double s_eff = 2.0 + std::max(h, p_.lubrication_cutoff);
-      const PairScalars L = lubrication_scalars_tabulated(s_eff) * w;
-      const Eigen::Vector3d d = r / dist;
       LubPair lp;
+      if (!near_field_blocks(p_, x_[j] - x_[i], &lp.aa, &lp.ab, &lp.bb)) continue;
       lp.a = i;
       lp.b = j;
-      const bool M = p_.stresslets;
-      lp.aa = pair_block(resistance_block_scalars(L, 0, a, mu), d, true, M);
-      // bb is aa with d -> -d: the blocks odd in d (B, G and their transposes) change sign.
-      lp.bb = lp.aa;
-      lp.bb.block<3, 3>(3, 0) *= -1;  // B
-      lp.bb.block<3, 3>(0, 3) *= -1;  // B^T
-      lp.bb.block<5, 3>(6, 0) *= -1;  // G
-      lp.bb.block<3, 5>(0, 6) *= -1;  // G^T
-      lp.ab = pair_block(resistance_block_scalars(L, 1, a, mu), d, false, M);
       lub_.push_back(lp);
     }
 }

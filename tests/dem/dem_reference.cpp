@@ -1,0 +1,95 @@
+// Writes and checks the stored DEM results of tests/data/dem (reference_cases.hpp).
+//   dem_reference golden    OUTDIR [filter]   default integrator and settings (regression)
+//   dem_reference yardstick OUTDIR [filter]   tol 1e-6, far field rebuilt at every evaluation
+//   dem_reference compare   DIR [integrator|-] [tol|-] [far_field_refresh|-] [filter]
+// compare re-runs every stored case of DIR (name containing filter) with the given
+// settings ("-": the configuration's default) and prints, per case, steps, wall time,
+// outcome agreement (bonded graph) and the largest final displacement from the stored
+// result, as a Markdown table (docs/dem.md, docs/performance.md).
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "core/atomic_file.hpp"
+#include "reference_cases.hpp"
+
+using namespace shearagg;
+using namespace shearagg::testing;
+namespace fs = std::filesystem;
+
+namespace {
+
+double arg_or(int argc, char** argv, int i, double def) {
+  if (argc <= i || std::string(argv[i]) == "-") return def;
+  return std::atof(argv[i]);
+}
+
+int write(const std::string& dir, const std::vector<ReferenceCase>& cases, const RunOverrides& o,
+          const std::string& filter) {
+  fs::create_directories(dir);
+  for (const auto& c : cases) {
+    if (c.name.find(filter) == std::string::npos) continue;
+    const auto t0 = std::chrono::steady_clock::now();
+    const StoredResult r = run_case(c, o);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    nlohmann::json j = to_json(r);
+    j["generated_by"] = "build/bench/dem_reference (tests/dem/dem_reference.cpp)";
+    write_text_atomically(dir + "/" + c.name + ".json", j.dump(1) + "\n");
+    std::printf("%-28s N=%zu steps %lld bonds %zu wall %.1f s\n", c.name.c_str(), r.x.size(),
+                static_cast<long long>(r.steps), r.bonds.size(), wall);
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: dem_reference golden|yardstick OUTDIR [filter] | compare DIR [integrator] [tol] "
+                         "[far_field_refresh] [filter]\n");
+    return 2;
+  }
+  const std::string mode = argv[1], dir = argv[2];
+  try {
+    if (mode == "golden") return write(dir, golden_cases(), {}, argc > 3 ? argv[3] : "");
+    if (mode == "yardstick") {
+      RunOverrides o;
+      o.tol = 1e-6;
+      o.far_field_refresh = 0;
+      return write(dir, yardstick_cases(), o, argc > 3 ? argv[3] : "");
+    }
+    if (mode == "compare") {
+      RunOverrides o;
+      if (argc > 3 && std::string(argv[3]) != "-") o.integrator = argv[3];
+      o.tol = arg_or(argc, argv, 4, -1);
+      o.far_field_refresh = arg_or(argc, argv, 5, -1);
+      const std::string filter = argc > 6 ? argv[6] : "";
+      std::printf("| case | N | stored steps | steps | wall (s) | same graph | bonds | max final \\|dx\\| (a) |\n");
+      std::printf("|---|---|---|---|---|---|---|---|\n");
+      std::vector<fs::path> files;
+      for (const auto& e : fs::directory_iterator(dir))
+        if (e.path().extension() == ".json") files.push_back(e.path());
+      std::sort(files.begin(), files.end());
+      for (const auto& f : files) {
+        const StoredResult ref = read_stored(f.string());
+        if (ref.input.name.find(filter) == std::string::npos) continue;
+        const auto t0 = std::chrono::steady_clock::now();
+        const StoredResult r = run_case(ref.input, o);
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::printf("| %s | %zu | %lld | %lld | %.2f | %s | %zu/%zu | %.2e |\n", ref.input.name.c_str(), r.x.size(),
+                    static_cast<long long>(ref.steps), static_cast<long long>(r.steps), wall,
+                    r.bonds == ref.bonds ? "yes" : "NO", r.bonds.size(), ref.bonds.size(), max_deviation(r.x, ref.x));
+        std::fflush(stdout);
+      }
+      return 0;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dem_reference: %s\n", e.what());
+    return 1;
+  }
+  std::fprintf(stderr, "dem_reference: unknown mode %s\n", mode.c_str());
+  return 2;
+}

@@ -1,0 +1,56 @@
+// Golden-encounter regression: fixed encounters re-run with the default integrator and
+// settings against results stored by `build/bench/dem_reference golden
+// tests/data/dem/golden` (tests/dem/reference_cases.hpp). Not an accuracy check (that
+// is the yardstick, docs/dem.md): it makes every change that moves results visible.
+// A change that moves them on purpose regenerates the files in the same commit and
+// says by how much in its message.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "reference_cases.hpp"
+
+using namespace shearagg;
+using namespace shearagg::testing;
+
+namespace {
+std::vector<std::string> golden_files() {
+  std::vector<std::string> f;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(SHEARAGG_TEST_DATA) + "/dem/golden"))
+    if (e.path().extension() == ".json") f.push_back(e.path().string());
+  std::sort(f.begin(), f.end());
+  return f;
+}
+}  // namespace
+
+TEST(DemGolden, StoredEncountersAreReproduced) {
+  const auto files = golden_files();
+  ASSERT_EQ(files.size(), golden_cases().size()) << "every golden case has a stored result";
+  for (const auto& path : files) {
+    const StoredResult ref = read_stored(path);
+    const StoredResult r = run_case(ref.input, {});
+    const double d = max_deviation(r.x, ref.x);
+    std::printf("%-28s steps %lld (stored %lld), max |dx| %.2e a\n", ref.input.name.c_str(),
+                static_cast<long long>(r.steps), static_cast<long long>(ref.steps), d);
+    EXPECT_EQ(r.bonds, ref.bonds) << ref.input.name << ": bonded graph moved";
+    // Same code, same inputs: on the generating build the results are bit-identical.
+    // Other compilers and CPUs (-march=native, the sanitizer build's -O1 portable code)
+    // round differently, and the adaptive controller turns round-off into a slightly
+    // different step sequence; measured between the native Release and the portable
+    // -O1 build: see the table in docs/dem.md ("Golden encounters"). The bound is 1e-6 a,
+    // a tenth of the local tolerance (1e-5 a): any change of the method or its settings
+    // that matters moves results by more than that.
+    EXPECT_LT(d, 1e-6) << ref.input.name << ": final positions moved";
+  }
+}
+
+TEST(DemGolden, TheComparisonCanFail) {
+  // The same comparison detects a change of the settings: a tenfold looser tolerance
+  // moves the monomer-dimer encounter by far more than the golden bound.
+  const StoredResult ref = read_stored(std::string(SHEARAGG_TEST_DATA) + "/dem/golden/monomer-dimer-B.json");
+  RunOverrides o;
+  o.tol = 1e-4;
+  const StoredResult r = run_case(ref.input, o);
+  EXPECT_GT(max_deviation(r.x, ref.x), 1e-5);
+}

@@ -1,0 +1,197 @@
+// RigidBodyHydro (body-frame far field + Schur-complement coupling) against the
+// independent dense path StokesianSystem::solve_rigid with the far field rebuilt at
+// every configuration (refresh_fraction = 0): the two are algebraically identical
+// (block inversion is exact), so they agree to round-off; and the rigid-body
+// resistance is symmetric positive definite (Stokes flow dissipates energy).
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <random>
+
+#include "hydro/rigid_bodies.hpp"
+#include "hydro/stokesian_system.hpp"
+
+using namespace shearagg::hydro;
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+
+namespace {
+
+// A random tree of n touching spheres (centre distance 2 + gap) grown from `start`.
+std::vector<Vec3> tree(int n, unsigned seed, const Vec3& start, double gap) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Vec3> x{start};
+  while (static_cast<int>(x.size()) < n) {
+    const Vec3& base = x[static_cast<size_t>(u(rng) * x.size())];
+    const double cz = 2 * u(rng) - 1, ph = 2 * M_PI * u(rng), sz = std::sqrt(1 - cz * cz);
+    const Vec3 c = base + (2.0 + gap) * Vec3(sz * std::cos(ph), sz * std::sin(ph), cz);
+    bool ok = true;
+    for (const auto& y : x) ok = ok && (y - c).norm() >= 2.0 + gap - 1e-12;
+    if (ok) x.push_back(c);
+  }
+  return x;
+}
+
+HydroParams params() {
+  HydroParams p;
+  p.stresslets = false;
+  return p;
+}
+
+struct BodySetup {
+  std::vector<std::vector<int>> groups;
+  std::vector<Vec3> x;  // at set_bodies
+};
+
+// Body 0: a 12-tree; body 1: a 3-tree or a monomer, within lubrication range of body 0.
+BodySetup two_bodies(int n1, double offset_x) {
+  BodySetup s;
+  s.x = tree(12, 5, Vec3::Zero(), 1e-4);
+  auto b = tree(n1, 9, Vec3::Zero(), 1e-4);
+  // Slide body 1 along +x from far away until its smallest gap to body 0 is offset_x - 1.
+  for (double sx = 40; sx > -40; sx -= 1e-3) {
+    double g = 1e300;
+    for (const auto& p : b)
+      for (const auto& q : s.x) g = std::min(g, (p + Vec3(sx, 0.5, 0.3) - q).norm() - 2.0);
+    if (g < offset_x - 1.0) {
+      for (auto& p : b) p += Vec3(sx, 0.5, 0.3);
+      break;
+    }
+  }
+  s.groups = {{}, {}};
+  for (int k = 0; k < 12; ++k) s.groups[0].push_back(k);
+  for (size_t k = 0; k < b.size(); ++k) {
+    s.groups[1].push_back(static_cast<int>(s.x.size()));
+    s.x.push_back(b[k]);
+  }
+  return s;
+}
+
+// The same rigid motion from StokesianSystem::solve_rigid at the lab positions.
+Eigen::VectorXd dense_body_velocities(const BodySetup& s, const std::vector<Vec3>& x, const Eigen::VectorXd& F) {
+  StokesianSystem sys(params());
+  sys.set_positions(x);
+  const RigidMotion m = sys.solve_rigid(s.groups, F, 1.0);
+  Eigen::VectorXd v(6 * s.groups.size());
+  for (size_t g = 0; g < s.groups.size(); ++g) {
+    v.segment<3>(6 * g) = m.velocity[g];
+    v.segment<3>(6 * g + 3) = m.angular_velocity[g];
+  }
+  return v;
+}
+
+}  // namespace
+
+TEST(RigidBodies, AgreeWithTheDenseRigidSolveAfterArbitraryRigidMotions) {
+  for (int n1 : {1, 3}) {
+    const BodySetup s = two_bodies(n1, 1.7);
+    RigidBodyHydro rb(params());
+    rb.set_bodies(s.groups, s.x);
+    // Poses: the pair turned and moved as a whole, body 1 also turned about its own
+    // centroid and brought closer (gaps stay positive: checked).
+    const Mat3 Qg = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+    const Mat3 Q1 = Eigen::AngleAxisd(-0.1, Vec3(0, 1, -1).normalized()).toRotationMatrix();
+    const Vec3 c = rb.initial_centroid(0), t(0.3, -0.2, 0.5);
+    const std::vector<Mat3> Q = {Qg, Qg * Q1};
+    const std::vector<Vec3> X = {c + t, Qg * (rb.initial_centroid(1) + Vec3(-0.1, 0, 0) - c) + c + t};
+    {
+      const auto xx = rb.positions(X, Q);
+      for (size_t i = 0; i < xx.size(); ++i)
+        for (size_t j = i + 1; j < xx.size(); ++j) ASSERT_GT((xx[j] - xx[i]).norm(), 2.0 - 1e-9);
+    }
+    const auto x = rb.positions(X, Q);
+    Eigen::MatrixXd A;
+    Eigen::VectorXd b;
+    rb.evaluate(X, Q, 1.0, A, b);
+    // Colloidal loads on the particles (arbitrary), and their body sums about the centroids.
+    Eigen::VectorXd F = Eigen::VectorXd::Zero(6 * static_cast<int>(x.size()));
+    Eigen::VectorXd Fb = Eigen::VectorXd::Zero(12);
+    for (size_t k = 0; k < x.size(); ++k) {
+      const Vec3 f(std::sin(1.0 + k), std::cos(2.0 * k), 0.3), t(0.1 * k, -0.2, 0.05);
+      F.segment<3>(6 * k) = f;
+      F.segment<3>(6 * k + 3) = t;
+      const int g = k < 12 ? 0 : 1;
+      Fb.segment<3>(6 * g) += f;
+      Fb.segment<3>(6 * g + 3) += t + (x[k] - X[g]).cross(f);
+    }
+    const Eigen::VectorXd dV = A.ldlt().solve(Fb + b);
+    Eigen::VectorXd v = dV;
+    for (int g = 0; g < 2; ++g) {
+      v(6 * g + 2) += X[g].y();  // u_inf = y e_z at the centroid
+      v(6 * g + 3) += 0.5;       // omega_inf = 1/2 e_x
+    }
+    const Eigen::VectorXd ref = dense_body_velocities(s, x, F);
+    // Same algebra in another order: agreement to round-off of the 11N solves.
+    EXPECT_LT((v - ref).norm(), 1e-9 * ref.norm()) << "n1 = " << n1 << "\n" << v.transpose() << "\n" << ref.transpose();
+    EXPECT_LT((A - A.transpose()).norm(), 1e-10 * A.norm());
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A).eigenvalues().minCoeff(), 0.0);
+    // Particle loads: the hydrodynamic force on each body balances its colloidal load.
+    const Eigen::VectorXd fh = rb.particle_loads(dV);
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(12);
+    for (size_t k = 0; k < x.size(); ++k) {
+      const int g = k < 12 ? 0 : 1;
+      sum.segment<3>(6 * g) += fh.segment<3>(6 * k);
+      sum.segment<3>(6 * g + 3) += fh.segment<3>(6 * k + 3) + (x[k] - X[g]).cross(fh.segment<3>(6 * k));
+    }
+    EXPECT_LT((sum + Fb).norm(), 1e-9 * Fb.norm());
+  }
+}
+
+TEST(RigidBodies, ParticleLoadsMatchTheGrandResistance) {
+  // Per-particle hydrodynamic loads of a rigid motion: -R_FU (U - u_inf) + R_FE : E from
+  // the dense grand resistance.
+  const BodySetup s = two_bodies(3, 1.2);
+  RigidBodyHydro rb(params());
+  rb.set_bodies(s.groups, s.x);
+  const std::vector<Mat3> Q = {Eigen::AngleAxisd(0.4, Vec3(0, 0, 1)).toRotationMatrix(),
+                               Eigen::AngleAxisd(0.9, Vec3(1, 0, 0)).toRotationMatrix()};
+  const std::vector<Vec3> X = {rb.initial_centroid(0), rb.initial_centroid(1) + Vec3(0.1, 0, 0)};
+  const auto x = rb.positions(X, Q);
+  Eigen::MatrixXd A;
+  Eigen::VectorXd b;
+  rb.evaluate(X, Q, 1.0, A, b);
+  Eigen::VectorXd dV(12);
+  dV << 0.1, -0.2, 0.3, 0.05, 0.02, -0.1, -0.3, 0.1, 0.2, 0.0, 0.4, 0.1;
+  const Eigen::VectorXd fh = rb.particle_loads(dV);
+  StokesianSystem sys(params());
+  sys.set_positions(x);
+  Eigen::VectorXd U(6 * static_cast<int>(x.size()));
+  for (size_t k = 0; k < x.size(); ++k) {
+    const int g = k < 12 ? 0 : 1;
+    const Vec3 r = x[k] - X[g];
+    const Vec3 V = dV.segment<3>(6 * g) + Vec3(0, 0, X[g].y()), W = dV.segment<3>(6 * g + 3) + Vec3(0.5, 0, 0);
+    U.segment<3>(6 * k) = V + W.cross(r);
+    U.segment<3>(6 * k + 3) = W;
+  }
+  const Eigen::VectorXd ref = -sys.R_FU() * (U - sys.undisturbed(1.0)) + sys.R_FE_E(1.0);
+  EXPECT_LT((fh - ref).norm(), 1e-9 * ref.norm());
+}
+
+TEST(RigidBodies, SingleBodyIsRotationInvariant) {
+  // One body: the resistance turns with the body (A(Q) = P A(I) P^T) and a free body in
+  // shear gets the same body-frame motion whatever the translation.
+  const BodySetup s = two_bodies(1, 1.7);
+  std::vector<int> all;
+  for (size_t k = 0; k < s.x.size(); ++k) all.push_back(static_cast<int>(k));
+  RigidBodyHydro rb(params());
+  rb.set_bodies({all}, s.x);
+  const Mat3 Q = Eigen::AngleAxisd(1.3, Vec3(1, -1, 2).normalized()).toRotationMatrix();
+  Eigen::MatrixXd A0, A1;
+  Eigen::VectorXd b0, b1;
+  rb.evaluate({rb.initial_centroid(0)}, {Mat3::Identity()}, 1.0, A0, b0);
+  rb.evaluate({rb.initial_centroid(0) + Vec3(3, 4, 5)}, {Q}, 1.0, A1, b1);
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(6, 6);
+  P.topLeftCorner<3, 3>() = Q;
+  P.bottomRightCorner<3, 3>() = Q;
+  EXPECT_LT((A1 - P * A0 * P.transpose()).norm(), 1e-10 * A0.norm());
+  // And against the dense path at the turned configuration.
+  const auto x = rb.positions({rb.initial_centroid(0) + Vec3(3, 4, 5)}, {Q});
+  StokesianSystem sys(params());
+  sys.set_positions(x);
+  const RigidMotion m = sys.solve_rigid({all}, Eigen::VectorXd::Zero(6 * static_cast<int>(x.size())), 1.0);
+  const Eigen::VectorXd dV = A1.ldlt().solve(b1);
+  const Vec3 X = rb.initial_centroid(0) + Vec3(3, 4, 5);
+  EXPECT_LT((dV.head<3>() + Vec3(0, 0, X.y()) - m.velocity[0]).norm(), 1e-9);
+  EXPECT_LT((dV.tail<3>() + Vec3(0.5, 0, 0) - m.angular_velocity[0]).norm(), 1e-9);
+}
