@@ -7,12 +7,15 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <sstream>
 
 #include "contact/force_field.hpp"
 #include "contact/params.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "dem/rigid_clusters.hpp"
+#include "dem/trajectory.hpp"
 #include "hydro/stokesian_system.hpp"
 
 namespace shearagg::dem {
@@ -25,7 +28,9 @@ using Clock = std::chrono::steady_clock;
 
 constexpr double kGammaRos2 = 1.0 + 0.70710678118654752440;  // ROS2: gamma = 1 + 1/sqrt(2)
 
-hydro::HydroParams hydro_params(const RunConfig& cfg) {
+}  // namespace
+
+hydro::HydroParams dem_hydro_params(const RunConfig& cfg) {
   hydro::HydroParams p;
   const double a = cfg.system.radius;
   p.lubrication_cutoff = cfg.hydro.lubrication_cutoff / a;
@@ -36,6 +41,8 @@ hydro::HydroParams hydro_params(const RunConfig& cfg) {
   p.stresslets = false;  // the DEM needs velocities only
   return p;
 }
+
+namespace {
 
 // Undisturbed flow u = gammadot y e_z, omega = gammadot/2 e_x (MODEL.md section 1), gammadot = 1.
 VecX undisturbed(const std::vector<Vec3>& x) {
@@ -69,22 +76,19 @@ class StageSolver {
 
 class Engine {
  public:
-  Engine(EncounterSystem& sys, const RunConfig& cfg, const DemSettings& s)
+  Engine(EncounterSystem& sys, const RunConfig& cfg, const DemSettings& s, TrajectoryWriter* traj, double t0 = 0)
       : sys_(sys),
         cfg_(cfg),
         s_(s),
         model_(contact::make_model(contact::params_from_config(cfg), cfg.units())),
         ff_(model_),
-        hs_(hydro_params(cfg)),
+        hs_(dem_hydro_params(cfg)),
         n_(sys.size()) {
     x_ = sys.x;
     contact::add_bonds(contacts_, sys.bonds, 0, model_);
     event_tol_ = s_.event_tol > 0 ? s_.event_tol : 0.1 * model_.z0;
-    if (!s_.trajectory_path.empty()) {
-      traj_tmp_ = s_.trajectory_path + ".tmp";
-      traj_.open(traj_tmp_);
-      if (!traj_) fail(ErrorKind::Io, "cannot write trajectory " + traj_tmp_);
-    }
+    traj_ = traj;
+    t_ = t0;
   }
 
   DemReport run(double duration) {
@@ -121,17 +125,12 @@ class Engine {
                      duration, 100 * t_ / duration, static_cast<long long>(rep_.steps),
                      static_cast<long long>(rep_.rejected), contacts_.size());
       }
-      if (traj_.is_open() && rep_.steps % std::max(1, s_.trajectory_stride) == 0) write_frame();
+      if (traj_ && rep_.steps % std::max(1, s_.trajectory_stride) == 0) write_frame();
     }
   }
 
   void finish(Clock::time_point wall0) {
     write_frame();
-    if (traj_.is_open()) {
-      traj_.close();
-      if (std::rename(traj_tmp_.c_str(), s_.trajectory_path.c_str()) != 0)
-        fail(ErrorKind::Io, "cannot rename trajectory to " + s_.trajectory_path);
-    }
     // Hand the final state back: positions and the contact graph with spring states.
     sys_.x = x_;
     sys_.bonds.clear();
@@ -202,7 +201,7 @@ class Engine {
       ths[b] = h * k1.segment<3>(6 * b + 3);
     }
     double frac = crossing_fraction(x_, xs, 0.5 * model_.z0);
-    if (frac < 1) return reject(h * std::max(0.02, 0.9 * frac), 3);
+    if (frac < 1) return reject(h * std::max(0.02, 0.9 * frac), RejectCause::StageOverlap);
     contact::ContactSet cs = contacts_;
     if (model_.springs) ff_.advance_springs(x_, xs, ths, cs);
     VecX fs;
@@ -231,14 +230,15 @@ class Engine {
     remove_bond_chords(xn);
     // Event location: no pair may pass a switch gap by more than event_tol.
     frac = crossing_fraction(x_, xn, event_tol_);
-    if (frac < 1) return reject(h * std::max(0.02, 0.98 * frac), 4);
+    if (frac < 1) return reject(h * std::max(0.02, 0.98 * frac), RejectCause::ContactEvent);
     // Approach resolution: a pair not in contact closes at most approach_fraction of
     // its gap per step (plus event_tol), so vdW capture near contact is resolved.
     frac = approach_fraction(x_, xn);
-    if (frac < 1) return reject(h * std::max(0.05, 0.95 * frac), 2);
+    if (frac < 1) return reject(h * std::max(0.05, 0.95 * frac), RejectCause::Gap);
     int which = 0;
     const double e = error_norm(err, err_raw, &which);
-    if (!(e <= 1.0)) return reject(h * std::max(0.2, 0.9 / std::sqrt(std::max(e, 1e-300))), which);
+    if (!(e <= 1.0))
+      return reject(h * std::max(0.2, 0.9 / std::sqrt(std::max(e, 1e-300))), static_cast<RejectCause>(which));
     ++rep_.limited_by[static_cast<size_t>(which)];
     accept(xn, theta, h);
     // No growth right after a rejection (Hairer, Norsett & Wanner I, II.4). A PI
@@ -315,7 +315,7 @@ class Engine {
     }
   }
 
-  double reject(double h_new, int why) {
+  double reject(double h_new, RejectCause why) {
     after_reject_ = true;
     ++rep_.rejected;
     ++rep_.rejected_by[static_cast<size_t>(why)];
@@ -417,23 +417,12 @@ class Engine {
   }
 
   void write_frame() {
-    if (!traj_.is_open()) return;
-    const Units u = cfg_.units();
-    traj_ << n_ << "\n"
-          << "Properties=species:S:1:pos:R:3:radius:R:1:origin:I:1 Time=" << t_ * u.time
-          << " time_unit=s length_unit=m contacts=" << contacts_.size() << "\n";
-    traj_.precision(9);
-    for (int b = 0; b < n_; ++b)
-      traj_ << "P " << x_[b].x() * u.length << " " << x_[b].y() * u.length << " " << x_[b].z() * u.length << " "
-            << u.length << " " << sys_.origin[b] << "\n";
+    if (traj_) traj_->frame(t_, rep_.steps, x_, contacts_.size());
   }
 
   [[noreturn]] void numerical(const std::string& what) {
     failed_ = true;
-    if (traj_.is_open()) {
-      traj_.close();
-      std::remove(traj_tmp_.c_str());
-    }
+    if (traj_) traj_->discard();
     std::string where;
     if (!s_.failure_dump_path.empty()) {
       const Units u = cfg_.units();
@@ -476,8 +465,7 @@ class Engine {
   MatX R_;
   VecX rfe_, b0_, f_;
   contact::Jacobian jac_;
-  std::ofstream traj_;
-  std::string traj_tmp_;
+  TrajectoryWriter* traj_ = nullptr;
 };
 
 }  // namespace
@@ -492,7 +480,7 @@ DemSettings DemSettings::from_config(const RunConfig& cfg) {
 }
 
 nlohmann::json DemReport::to_json() const {
-  return {{"steps", steps},
+  nlohmann::json j = {{"steps", steps},
           {"rejected_steps", rejected},
           {"contacts_formed", contacts_formed},
           {"contacts_broken", contacts_broken},
@@ -505,6 +493,14 @@ nlohmann::json DemReport::to_json() const {
            {{"translation", rejected_by[0]}, {"rotation", rejected_by[1]}, {"gap", rejected_by[2]},
             {"stage_overlap", rejected_by[3]}, {"contact_event", rejected_by[4]}}},
           {"wall_seconds", wall_seconds}};
+  if (rigid_used)
+    j["rigid_clusters"] = {{"max_load_over_yield", rigid_max_load_ratio},
+                           {"body_far_field_inversions", rigid_body_builds},
+                           {"handovers_to_flexible", rigid_handovers},
+                           {"reshapes", rigid_reshapes},
+                           {"flexible_time", rigid_flexible_time},
+                           {"last_handover_reason", rigid_handover_reason}};
+  return j;
 }
 
 double encounter_duration(const Event& ev, double n_rot) {
@@ -513,10 +509,71 @@ double encounter_duration(const Event& ev, double n_rot) {
 }
 
 DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, const DemSettings& s) {
-  if (s.integrator != "implicit" && s.integrator != "explicit-paper")
-    fail(ErrorKind::Usage, "unknown integrator '" + s.integrator + "' (implicit, explicit-paper)");
-  Engine e(sys, cfg, s);
-  return e.run(duration);
+  if (s.integrator != "implicit" && s.integrator != "explicit-paper" && s.integrator != "rigid")
+    fail(ErrorKind::Usage, "unknown integrator '" + s.integrator + "' (implicit, explicit-paper, rigid)");
+  const auto wall0 = Clock::now();
+  std::unique_ptr<TrajectoryWriter> traj;
+  if (!s.trajectory_path.empty()) traj = std::make_unique<TrajectoryWriter>(s.trajectory_path, cfg.units(), sys.origin);
+  DemReport rep;
+  if (s.integrator == "rigid") {
+    // Rigid clusters while the yield monitor allows; a flexible window (the implicit
+    // integrator) where it does not, then rigid again. A window that is followed by
+    // less than kMinRigid of rigid motion doubles for the next time, so that a cluster
+    // that stays near yield is not re-made rigid (one far-field inversion each) over
+    // and over.
+    constexpr double kFirstWindow = 0.5, kMinRigid = 1.0;  // 1/gammadot
+    double t = 0, window = kFirstWindow;
+    bool first = true;
+    while (t < duration * (1 - 1e-14)) {
+      const RigidRun rr = simulate_rigid(sys, t, duration, cfg, s, traj.get());
+      if (!s.quiet && rr.stopped_at >= 0)
+        std::fprintf(stderr, "dem-encounter: rigid clusters handed over to the flexible integrator at t = %g: %s\n",
+                     rr.stopped_at, rr.reason.c_str());
+      if (first) {
+        rep = rr.report;
+      } else {
+        rep.append(rr.report);
+      }
+      first = false;
+      if (rr.stopped_at < 0) break;
+      if (rr.stopped_at - t < kMinRigid && t > 0) window = std::min(2 * window, duration);
+      DemSettings si = s;
+      si.integrator = "implicit";
+      const double t_end = std::min(duration, rr.stopped_at + window);
+      Engine e(sys, cfg, si, traj.get(), rr.stopped_at);
+      rep.append(e.run(t_end));
+      rep.rigid_flexible_time += t_end - rr.stopped_at;
+      t = t_end;
+    }
+  } else {
+    Engine e(sys, cfg, s, traj.get());
+    rep = e.run(duration);
+  }
+  if (traj) traj->close();
+  rep.wall_seconds = std::chrono::duration<double>(Clock::now() - wall0).count();
+  return rep;
+}
+
+void DemReport::append(const DemReport& later) {
+  simulated_time = later.simulated_time;
+  steps += later.steps;
+  rejected += later.rejected;
+  contacts_formed += later.contacts_formed;
+  contacts_broken += later.contacts_broken;
+  yields += later.yields;
+  min_gap_seen = std::min(min_gap_seen, later.min_gap_seen);
+  far_field_builds += later.far_field_builds;
+  far_field_rotations += later.far_field_rotations;
+  for (size_t i = 0; i < limited_by.size(); ++i) limited_by[i] += later.limited_by[i];
+  for (size_t i = 0; i < rejected_by.size(); ++i) rejected_by[i] += later.rejected_by[i];
+  if (later.rigid_used) {
+    rigid_used = true;
+    rigid_max_load_ratio = std::max(rigid_max_load_ratio, later.rigid_max_load_ratio);
+    rigid_body_builds += later.rigid_body_builds;
+    rigid_handovers += later.rigid_handovers;
+    rigid_reshapes += later.rigid_reshapes;
+    if (!later.rigid_handover_reason.empty()) rigid_handover_reason = later.rigid_handover_reason;
+  }
 }
 
 EncounterResult resolve_stokesian(EncounterSystem sys, const Event& ev, const RunConfig& cfg, const DemSettings& s,

@@ -27,11 +27,14 @@
 
 #include "core/config.hpp"
 #include "dem/encounter_system.hpp"
+#include "hydro/params.hpp"
 
 namespace shearagg::dem {
 
 struct DemSettings {
-  std::string integrator = "implicit";  // "implicit" | "explicit-paper"
+  // "implicit" | "explicit-paper" | "rigid" (development only: not a configuration value
+  // yet, rigid_clusters.hpp and docs/dem.md "Rigid clusters (in development)")
+  std::string integrator = "implicit";
   double dt_base = 1e-6;                // E19 base step dt_b (internal; 1e-7 s at 10/s)
   double tol = 1e-4;                    // local error tolerance, units of a (rad for rotations)
   double gap_rtol = 0.1;                // relative tolerance on the normal gap of close pairs
@@ -40,7 +43,10 @@ struct DemSettings {
   double dt_max = 0.25;                 // largest implicit step (1/gammadot)
   double dt_min = 1e-13;                // step-size floor: below it the run stops (numerical failure)
   std::int64_t max_steps = 100000000;
-  double min_gap = -0.02;               // sanity bound on the gap of any pair (units of a): runaway overlap
+  double min_gap = -0.02;
+  // dem.integrator = "rigid": a body takes the shape of its quasi-static deformation
+  // when that exceeds this somewhere (units of a; docs/dem.md "Rigid clusters").
+  double rigid_reshape_tol = 0.005;               // sanity bound on the gap of any pair (units of a): runaway overlap
   bool quiet = true;
   double progress_seconds = 2.0;        // stderr progress interval (wall time)
   std::string trajectory_path;          // extended XYZ (OVITO/ParaView) if not empty
@@ -48,6 +54,9 @@ struct DemSettings {
   std::string failure_dump_path;        // JSON dump of the last state on numerical failure
   static DemSettings from_config(const RunConfig& cfg);
 };
+
+// Why an attempted step was rejected (DemReport::rejected_by).
+enum class RejectCause { Translation = 0, Rotation = 1, Gap = 2, StageOverlap = 3, ContactEvent = 4 };
 
 struct DemReport {
   double simulated_time = 0;  // internal
@@ -60,8 +69,24 @@ struct DemReport {
   std::array<std::int64_t, 3> limited_by{};
   std::array<std::int64_t, 5> rejected_by{};
   double wall_seconds = 0;
+  // dem.integrator = "rigid" (rigid_clusters.hpp): the largest spring load of the yield
+  // monitor as a fraction of its yield limit, far-field inversions of rigid bodies, the
+  // hand-overs to the flexible integrator, the simulated time spent flexible, and the
+  // reason of the last hand-over.
+  bool rigid_used = false;
+  double rigid_max_load_ratio = 0;
+  long rigid_body_builds = 0;
+  int rigid_handovers = 0;
+  long rigid_reshapes = 0;
+  double rigid_flexible_time = 0;
+  std::string rigid_handover_reason;
+  // Adds the counts of a later part of the same encounter (after a hand-over).
+  void append(const DemReport& later);
   nlohmann::json to_json() const;
 };
+
+// Hydrodynamic parameters of the DEM (internal units) from the run configuration.
+hydro::HydroParams dem_hydro_params(const RunConfig& cfg);
 
 // E20: gammadot t_s = (|z0_j| - (R_i + R_j)) / |y0_j| + 4 pi n_rot.
 double encounter_duration(const Event& ev, double n_rot);

@@ -7,3 +7,5 @@ shearagg_add_test(test_dem_tool SOURCES test_dem_tool.cpp DEPS shearagg_populati
 add_dependencies(test_dem_tool dem-encounter mc-schedule population-update)
 shearagg_add_test(test_dem_golden SOURCES test_dem_golden.cpp DEPS shearagg_dem LABELS "dem")
 shearagg_add_bench(dem_reference SOURCES dem_reference.cpp DEPS shearagg_dem)
+shearagg_add_bench(bench_dem_population SOURCES bench_dem_population.cpp DEPS shearagg_dem)
+shearagg_add_test(test_dem_rigid SOURCES test_dem_rigid.cpp DEPS shearagg_dem LABELS "dem")

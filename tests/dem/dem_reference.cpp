@@ -55,11 +55,13 @@ int main(int argc, char** argv) {
   const std::string mode = argv[1], dir = argv[2];
   try {
     if (mode == "golden") return write(dir, golden_cases(), {}, argc > 3 ? argv[3] : "");
-    if (mode == "yardstick") {
+    if (mode == "yardstick" || mode == "golden-tight") {
+      // golden-tight: the golden cases at the yardstick's settings (to judge a golden
+      // difference without storing it).
       RunOverrides o;
       o.tol = 1e-6;
       o.far_field_refresh = 0;
-      return write(dir, yardstick_cases(), o, argc > 3 ? argv[3] : "");
+      return write(dir, mode == "yardstick" ? yardstick_cases() : golden_cases(), o, argc > 3 ? argv[3] : "");
     }
     if (mode == "compare") {
       RunOverrides o;
@@ -67,8 +69,8 @@ int main(int argc, char** argv) {
       o.tol = arg_or(argc, argv, 4, -1);
       o.far_field_refresh = arg_or(argc, argv, 5, -1);
       const std::string filter = argc > 6 ? argv[6] : "";
-      std::printf("| case | N | stored steps | steps | wall (s) | same graph | bonds | max final \\|dx\\| (a) |\n");
-      std::printf("|---|---|---|---|---|---|---|---|\n");
+      std::printf("| case | N | stored steps | steps (rejected) | wall (s) | same graph | bonds | max final \\|dx\\| (a) | notes |\n");
+      std::printf("|---|---|---|---|---|---|---|---|---|\n");
       std::vector<fs::path> files;
       for (const auto& e : fs::directory_iterator(dir))
         if (e.path().extension() == ".json") files.push_back(e.path());
@@ -77,11 +79,21 @@ int main(int argc, char** argv) {
         const StoredResult ref = read_stored(f.string());
         if (ref.input.name.find(filter) == std::string::npos) continue;
         const auto t0 = std::chrono::steady_clock::now();
-        const StoredResult r = run_case(ref.input, o);
+        dem::DemReport rep;
+        const StoredResult r = run_case(ref.input, o, &rep);
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::printf("| %s | %zu | %lld | %lld | %.2f | %s | %zu/%zu | %.2e |\n", ref.input.name.c_str(), r.x.size(),
-                    static_cast<long long>(ref.steps), static_cast<long long>(r.steps), wall,
-                    r.bonds == ref.bonds ? "yes" : "NO", r.bonds.size(), ref.bonds.size(), max_deviation(r.x, ref.x));
+        std::string notes;
+        if (rep.rigid_used) {
+          char buf[256];
+          std::snprintf(buf, sizeof buf, "max spring load %.0f%% of yield; %d hand-overs, %.2f/gammadot flexible%s%s",
+                        100 * rep.rigid_max_load_ratio, rep.rigid_handovers, rep.rigid_flexible_time,
+                        rep.rigid_handovers ? "; last: " : "", rep.rigid_handover_reason.c_str());
+          notes = buf;
+        }
+        std::printf("| %s | %zu | %lld | %lld (%lld) | %.2f | %s | %zu/%zu | %.2e | %s |\n", ref.input.name.c_str(),
+                    r.x.size(), static_cast<long long>(ref.steps), static_cast<long long>(r.steps),
+                    static_cast<long long>(rep.rejected), wall, r.bonds == ref.bonds ? "yes" : "NO", r.bonds.size(),
+                    ref.bonds.size(), max_deviation(r.x, ref.x), notes.c_str());
         std::fflush(stdout);
       }
       return 0;

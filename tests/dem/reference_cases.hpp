@@ -86,6 +86,7 @@ inline std::vector<ReferenceCase> yardstick_cases() {
   std::vector<ReferenceCase> v;
   for (const char* pop : {"A", "B"}) {
     const std::string p = pop;
+    v.push_back(whole_encounter("whole-1+1-" + p, p, 1, 1));
     v.push_back(whole_encounter("whole-9+1-" + p, p, 9, 1));
     v.push_back(whole_encounter("whole-5+5-" + p, p, 5, 5));
     // A big aggregate (random tree: the worst case for A, which collapses) meeting a
@@ -169,8 +170,8 @@ struct RunOverrides {
   double far_field_refresh = -1; // < 0: the configuration's default
 };
 
-inline StoredResult run_case(const ReferenceCase& c, const RunOverrides& o, dem::DemReport* rep_out = nullptr) {
-  nlohmann::json extra = nlohmann::json::object();
+inline StoredResult run_case(const ReferenceCase& c, const RunOverrides& o, dem::DemReport* rep_out = nullptr,
+                             nlohmann::json extra = nlohmann::json::object()) {
   if (o.far_field_refresh >= 0) extra["hydrodynamics"] = {{"far_field_refresh", o.far_field_refresh}};
   const RunConfig cfg = dem_config(c.population, extra);
   dem::DemSettings s = dem::DemSettings::from_config(cfg);

@@ -15,6 +15,7 @@ using namespace shearagg;
 using namespace shearagg::testing;
 
 namespace {
+constexpr double kGoldenBound = 5e-4;  // units of a; justified in StoredEncountersAreReproduced
 std::vector<std::string> golden_files() {
   std::vector<std::string> f;
   for (const auto& e : std::filesystem::directory_iterator(std::string(SHEARAGG_TEST_DATA) + "/dem/golden"))
@@ -34,23 +35,26 @@ TEST(DemGolden, StoredEncountersAreReproduced) {
     std::printf("%-28s steps %lld (stored %lld), max |dx| %.2e a\n", ref.input.name.c_str(),
                 static_cast<long long>(r.steps), static_cast<long long>(ref.steps), d);
     EXPECT_EQ(r.bonds, ref.bonds) << ref.input.name << ": bonded graph moved";
-    // Same code, same inputs: on the generating build the results are bit-identical.
-    // Other compilers and CPUs (-march=native, the sanitizer build's -O1 portable code)
-    // round differently, and the adaptive controller turns round-off into a slightly
-    // different step sequence; measured between the native Release and the portable
-    // -O1 build: see the table in docs/dem.md ("Golden encounters"). The bound is 1e-6 a,
-    // a tenth of the local tolerance (1e-5 a): any change of the method or its settings
-    // that matters moves results by more than that.
-    EXPECT_LT(d, 1e-6) << ref.input.name << ": final positions moved";
+    // Same code, same inputs: on the generating build (native Release) the results are
+    // bit-identical. Other compilers and CPUs round differently (fused multiply-adds,
+    // vector widths), and the adaptive controller turns round-off into a slightly
+    // different step sequence: measured against the portable -O1 sanitizer build
+    // (2026-12-16) up to 6.5e-5 a (monomer-dimer-A, 1412 against 1414 steps), the other
+    // cases 1e-11 .. 5e-6 a. The bound, 5e-4 a, is 8x that; changing a setting of the
+    // method moves these encounters by far more (a tenfold tolerance: below).
+    EXPECT_LT(d, kGoldenBound) << ref.input.name << ": final positions moved";
   }
 }
 
 TEST(DemGolden, TheComparisonCanFail) {
   // The same comparison detects a change of the settings: a tenfold looser tolerance
-  // moves the monomer-dimer encounter by far more than the golden bound.
+  // moves the monomer-dimer encounter by far more than the golden bound (measured
+  // 2026-12-16: see the printed value).
   const StoredResult ref = read_stored(std::string(SHEARAGG_TEST_DATA) + "/dem/golden/monomer-dimer-B.json");
   RunOverrides o;
   o.tol = 1e-4;
   const StoredResult r = run_case(ref.input, o);
-  EXPECT_GT(max_deviation(r.x, ref.x), 1e-5);
+  const double d = max_deviation(r.x, ref.x);
+  std::printf("tol 1e-4 against the stored tol 1e-5 result: max |dx| %.2e a\n", d);
+  EXPECT_GT(d, 10 * kGoldenBound);
 }

@@ -1,0 +1,547 @@
+#include "dem/rigid_clusters.hpp"
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+#include "contact/force_field.hpp"
+#include "contact/springs.hpp"
+#include "core/error.hpp"
+#include "hydro/rigid_bodies.hpp"
+
+namespace shearagg::dem {
+
+namespace {
+
+using VecX = Eigen::VectorXd;
+using MatX = Eigen::MatrixXd;
+using Quat = Eigen::Quaterniond;
+using Mat3 = Eigen::Matrix3d;
+using Clock = std::chrono::steady_clock;
+
+// Dormand & Prince (1980) 5(4), the coefficients of Hairer, Norsett & Wanner I, II.5.
+constexpr double kC[7] = {0, 1.0 / 5, 3.0 / 10, 4.0 / 5, 8.0 / 9, 1, 1};
+constexpr double kA[7][6] = {{0, 0, 0, 0, 0, 0},
+                             {1.0 / 5, 0, 0, 0, 0, 0},
+                             {3.0 / 40, 9.0 / 40, 0, 0, 0, 0},
+                             {44.0 / 45, -56.0 / 15, 32.0 / 9, 0, 0, 0},
+                             {19372.0 / 6561, -25360.0 / 2187, 64448.0 / 6561, -212.0 / 729, 0, 0},
+                             {9017.0 / 3168, -355.0 / 33, 46732.0 / 5247, 49.0 / 176, -5103.0 / 18656, 0},
+                             {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84}};
+// b (fifth order) - b* (fourth order).
+constexpr double kE[7] = {71.0 / 57600, 0, -71.0 / 16695, 71.0 / 1920, -17253.0 / 339200, 22.0 / 525, -1.0 / 40};
+
+// Connected components of the bond graph, the largest first (ties: lowest index first).
+std::vector<std::vector<int>> components(int n, const contact::ContactSet& cs) {
+  std::vector<int> parent(static_cast<size_t>(n));
+  std::iota(parent.begin(), parent.end(), 0);
+  auto root = [&](int k) {
+    while (parent[k] != k) k = parent[k] = parent[parent[k]];
+    return k;
+  };
+  for (const auto& c : cs.pairs()) parent[root(c.a)] = root(c.b);
+  std::vector<std::vector<int>> g;
+  std::vector<int> id(static_cast<size_t>(n), -1);
+  for (int k = 0; k < n; ++k) {
+    const int r = root(k);
+    if (id[r] < 0) {
+      id[r] = static_cast<int>(g.size());
+      g.emplace_back();
+    }
+    g[id[r]].push_back(k);
+  }
+  std::stable_sort(g.begin(), g.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  return g;
+}
+
+class RigidEngine {
+ public:
+  RigidEngine(EncounterSystem& sys, const RunConfig& cfg, const DemSettings& s, TrajectoryWriter* traj, double t0)
+      : t_(t0),
+        sys_(sys),
+        cfg_(cfg),
+        s_(s),
+        model_(contact::make_model(contact::params_from_config(cfg), cfg.units())),
+        ff_(model_),
+        hydro_(hydro_params_for_dem(cfg)),
+        traj_(traj),
+        n_(sys.size()) {
+    if (!model_.springs)
+      fail(ErrorKind::Usage, "dem.integrator 'rigid' treats bonded clusters as rigid bodies, which needs population "
+                             "B's springs (population A's contacts roll and slide freely): use 'implicit'");
+    contact::add_bonds(contacts_, sys.bonds, 0, model_);
+    event_tol_ = s_.event_tol > 0 ? s_.event_tol : 0.1 * model_.z0;
+    set_bodies(sys.x);
+  }
+
+  RigidRun run(double duration) {
+    RigidRun out;
+    double h = 1e-2;
+    frame(sys_.x);
+    // The rigid description must hold from the start (a resumed or pre-loaded cluster).
+    if (!rhs(y_, k1_, true)) fail(ErrorKind::Numerical, "rigid clusters: particles of different clusters overlap at t = " + std::to_string(t_) + " (" + closest_cross() + ")");
+    k1_valid_ = true;
+    monitor(positions());
+    while (handover_.empty() && t_ < duration * (1 - 1e-14)) {
+      if (rep_.steps + rep_.rejected >= s_.max_steps)
+        fail(ErrorKind::Numerical, "rigid clusters: more than dem.max_steps = " + std::to_string(s_.max_steps) + " steps");
+      if (h < s_.dt_min) fail(ErrorKind::Numerical, "rigid clusters: time step collapsed to " + std::to_string(h));
+      h = step(std::min(h, duration - t_));
+      if (!handover_.empty()) break;
+      if (traj_ && rep_.steps % std::max(1, s_.trajectory_stride) == 0) frame(positions());
+    }
+    // The state handed back: the rigid poses plus the quasi-static elastic deformation
+    // of the last monitor evaluation (what the flexible bonds would show under the
+    // current loads), springs turned with it.
+    const auto xr = positions();
+    auto x = xr;
+    contact::ContactSet lab = lab_contacts();
+    if (def_x_.size() == x.size()) {
+      for (int k = 0; k < n_; ++k) x[k] += def_x_[k];
+      bool ok = true;
+      for (const auto& [a, b] : cross_) ok = ok && (x[b] - x[a]).norm() - 2.0 >= event_tol_;
+      if (ok) {
+        ff_.advance_springs(xr, x, def_th_, lab);
+      } else {
+        x = xr;
+      }
+    }
+    frame(x);
+    sys_.x = x;
+    sys_.bonds.clear();
+    for (const auto& c : lab.pairs()) sys_.bonds.push_back(contact::bond_from_contact(c, c.a, c.b));
+    rep_.simulated_time = t_;
+    rep_.rigid_used = true;
+    rep_.rigid_max_load_ratio = max_ratio_;
+    rep_.rigid_body_builds = hydro_.far_field_inversions();
+    if (!handover_.empty()) {
+      out.stopped_at = t_;
+      out.reason = handover_;
+      rep_.rigid_handovers = 1;
+      rep_.rigid_handover_reason = handover_;
+    }
+    out.report = rep_;
+    return out;
+  }
+
+ private:
+  // ---------------------------------------------------------------- bodies
+  void set_bodies(const std::vector<Vec3>& x) {
+    groups_ = components(n_, contacts_);
+    hydro_.set_bodies(groups_, x);
+    body_of_.assign(static_cast<size_t>(n_), 0);
+    for (size_t g = 0; g < groups_.size(); ++g)
+      for (int k : groups_[g]) body_of_[k] = static_cast<int>(g);
+    const int G = static_cast<int>(groups_.size());
+    y_.resize(7 * G);
+    for (int g = 0; g < G; ++g) {
+      y_.segment<3>(7 * g) = hydro_.initial_centroid(g);
+      y_.segment<4>(7 * g + 3) << 1, 0, 0, 0;  // w, x, y, z
+    }
+    k1_valid_ = false;
+    // Pairs of particles of different bodies: the only colloidal forces that move bodies.
+    cross_.clear();
+    for (int a = 0; a < n_; ++a)
+      for (int b = a + 1; b < n_; ++b)
+        if (body_of_[a] != body_of_[b]) cross_.emplace_back(a, b);
+  }
+
+  static Quat quat(const VecX& y, int g) {
+    return Quat(y(7 * g + 3), y(7 * g + 4), y(7 * g + 5), y(7 * g + 6)).normalized();
+  }
+  void poses(const VecX& y, std::vector<Vec3>& X, std::vector<Mat3>& Q) const {
+    const int G = static_cast<int>(groups_.size());
+    X.resize(G);
+    Q.resize(G);
+    for (int g = 0; g < G; ++g) {
+      X[g] = y.segment<3>(7 * g);
+      Q[g] = quat(y, g).toRotationMatrix();
+    }
+  }
+  std::vector<Vec3> positions(const VecX& y) const {
+    std::vector<Vec3> X;
+    std::vector<Mat3> Q;
+    poses(y, X, Q);
+    return hydro_.positions(X, Q);
+  }
+  std::vector<Vec3> positions() const { return positions(y_); }
+
+  // Contacts with the rods turned from the body frames (lab at set_bodies) to the lab.
+  contact::ContactSet lab_contacts() const {
+    contact::ContactSet cs = contacts_;
+    std::vector<Vec3> X;
+    std::vector<Mat3> Q;
+    poses(y_, X, Q);
+    for (auto& c : cs.pairs()) {
+      if (!c.has_springs) continue;
+      const Mat3& R = Q[body_of_[c.a]];
+      c.spring.rod_a = (R * c.spring.rod_a).normalized();
+      c.spring.rod_b = (R * c.spring.rod_b).normalized();
+    }
+    return cs;
+  }
+
+  std::string closest_cross() const {
+    const auto x = positions();
+    double g = 1e300;
+    int pa = -1, pb = -1;
+    for (const auto& [a, b] : cross_) {
+      const double gg = (x[b] - x[a]).norm() - 2.0;
+      if (gg < g) {
+        g = gg;
+        pa = a;
+        pb = b;
+      }
+    }
+    return "closest pair " + std::to_string(pa) + "-" + std::to_string(pb) + " at gap " + std::to_string(g) + " a";
+  }
+
+  // ---------------------------------------------------------------- right-hand side
+  // d/dt [X_g, q_g]; false if a pair of different bodies overlaps beyond the vdW
+  // singularity at this stage (the step is then rejected).
+  bool rhs(const VecX& y, VecX& dy, bool keep) {
+    std::vector<Vec3> X;
+    std::vector<Mat3> Q;
+    poses(y, X, Q);
+    const std::vector<Vec3> x = hydro_.positions(X, Q);
+    const int G = static_cast<int>(groups_.size());
+    VecX Fc = VecX::Zero(6 * G);
+    for (const auto& [a, b] : cross_) {
+      const Vec3 d = x[b] - x[a];
+      const double r = d.norm(), gap = r - 2.0;
+      if (gap <= -0.5 * model_.z0) return false;
+      const Vec3 f = ff_.central_force(gap, false).force * (d / r);  // on b; positive = repulsion
+      const int ga = body_of_[a], gb = body_of_[b];
+      Fc.segment<3>(6 * gb) += f;
+      Fc.segment<3>(6 * gb + 3) += (x[b] - X[gb]).cross(f);
+      Fc.segment<3>(6 * ga) -= f;
+      Fc.segment<3>(6 * ga + 3) -= (x[a] - X[ga]).cross(f);
+    }
+    MatX A;
+    VecX b;
+    hydro_.evaluate(X, Q, 1.0, A, b);
+    const Eigen::LLT<MatX> llt(A);
+    if (llt.info() != Eigen::Success) fail(ErrorKind::Numerical, "rigid clusters: body resistance not positive definite");
+    const VecX dV = llt.solve(Fc + b);
+    if (!dV.allFinite()) fail(ErrorKind::Numerical, "rigid clusters: non-finite body velocity");
+    if (keep) dV_last_ = dV;
+    dy.resize(7 * G);
+    for (int g = 0; g < G; ++g) {
+      const Vec3 V = dV.segment<3>(6 * g) + Vec3(0, 0, X[g].y());  // u_inf = gammadot y e_z, gammadot = 1
+      const Vec3 W = dV.segment<3>(6 * g + 3) + Vec3(0.5, 0, 0);   // omega_inf = gammadot/2 e_x
+      dy.segment<3>(7 * g) = V;
+      // dq/dt = (1/2) (0, W) * q (W in the lab frame).
+      const Eigen::Vector4d q = y.segment<4>(7 * g + 3);
+      dy(7 * g + 3) = 0.5 * (-W.x() * q(1) - W.y() * q(2) - W.z() * q(3));
+      dy.segment<3>(7 * g + 4) = 0.5 * (q(0) * W + W.cross(Vec3(q(1), q(2), q(3))));
+    }
+    return true;
+  }
+
+  // ---------------------------------------------------------------- one step
+  double step(double h) {
+    const int G = static_cast<int>(groups_.size());
+    VecX k[7];
+    if (!k1_valid_) {
+      if (!rhs(y_, k1_, true))
+        fail(ErrorKind::Numerical, "rigid clusters: particles of different clusters overlap at t = " + std::to_string(t_) + " (" + closest_cross() + ")");
+      k1_valid_ = true;
+    }
+    k[0] = k1_;
+    VecX ys;
+    for (int i = 1; i < 7; ++i) {
+      ys = y_;
+      for (int j = 0; j < i; ++j)
+        if (kA[i][j] != 0) ys += h * kA[i][j] * k[j];
+      if (!rhs(ys, k[i], i == 6)) return reject(h * 0.5, RejectCause::StageOverlap);
+    }
+    const VecX y5 = ys;  // stage 7 is at the fifth-order solution (FSAL)
+    VecX err = VecX::Zero(7 * G);
+    for (int i = 0; i < 7; ++i)
+      if (kE[i] != 0) err += h * kE[i] * k[i];
+    // Error: the largest particle displacement error of each body, |dX| + R |d angle|
+    // (a unit quaternion's error dq turns the body by ~2 |dq|), against tol (a).
+    double e = 0;
+    for (int g = 0; g < G; ++g) {
+      const double eg = err.segment<3>(7 * g).norm() + 2.0 * hydro_.body_radius(g) * err.segment<4>(7 * g + 3).norm();
+      e = std::max(e, eg / s_.tol);
+    }
+    if (!std::isfinite(e)) fail(ErrorKind::Numerical, "rigid clusters: non-finite error estimate");
+    // Event location and approach resolution for pairs of different bodies (as the
+    // flexible integrator): no pair passes h = 0 by more than event_tol, and a pair not
+    // in contact closes at most approach_fraction of its gap per step.
+    const auto x0 = positions(y_), x1 = positions(y5);
+    double frac_event = 1, frac_approach = 1;
+    for (const auto& [a, b] : cross_) {
+      const double g0 = (x0[b] - x0[a]).norm() - 2.0, g1 = (x1[b] - x1[a]).norm() - 2.0;
+      if (g1 < -event_tol_) frac_event = std::min(frac_event, std::max(0.0, (g0 + 0.5 * event_tol_) / (g0 - g1)));
+      if (g0 < 1.0) {
+        const double closing = g0 - g1, allowed = s_.approach_fraction * std::max(g0, 0.0) + event_tol_;
+        if (closing > allowed) frac_approach = std::min(frac_approach, allowed / closing);
+      }
+    }
+    if (frac_event < 1) return reject(h * std::max(0.02, 0.98 * frac_event), RejectCause::ContactEvent);
+    if (frac_approach < 1) return reject(h * std::max(0.05, 0.95 * frac_approach), RejectCause::Gap);
+    if (!(e <= 1.0)) return reject(h * std::max(0.2, 0.9 * std::pow(std::max(e, 1e-300), -0.2)), RejectCause::Translation);
+    // Accept.
+    y_ = y5;
+    for (int g = 0; g < G; ++g) y_.segment<4>(7 * g + 3).normalize();
+    k1_ = k[6];
+    t_ += h;
+    ++rep_.steps;
+    ++rep_.limited_by[0];
+    const bool merged = form_contacts(x1);
+    if (!merged) {
+      monitor(x1);
+      if (handover_.empty()) reshape_if_needed();
+    }
+    const double grow_max = after_reject_ ? 1.0 : 5.0;
+    after_reject_ = false;
+    const double grow = e > 0 ? 0.9 * std::pow(e, -0.2) : grow_max;
+    return std::min(s_.dt_max, h * std::min(grow_max, std::max(0.2, grow)));
+  }
+
+  double reject(double h_new, RejectCause why) {
+    after_reject_ = true;
+    ++rep_.rejected;
+    ++rep_.rejected_by[static_cast<size_t>(why)];
+    return h_new;
+  }
+
+  // Pairs of different bodies at h <= 0 bond (unstrained springs, MODEL.md 4.3) and their
+  // bodies merge; the body frames restart at the lab frame of this configuration.
+  bool form_contacts(const std::vector<Vec3>& x) {
+    std::vector<std::pair<int, int>> formed;
+    for (const auto& [a, b] : cross_)
+      if ((x[b] - x[a]).norm() - 2.0 <= 0) formed.emplace_back(a, b);
+    if (formed.empty()) return false;
+    contacts_ = lab_contacts();
+    for (const auto& [a, b] : formed) {
+      contact::ContactPair c;
+      c.a = a;
+      c.b = b;
+      c.has_springs = true;
+      c.spring = contact::spring_at_creation((x[b] - x[a]).normalized());
+      contacts_.insert(c);
+      rep_.min_gap_seen = std::min(rep_.min_gap_seen, (x[b] - x[a]).norm() - 2.0);
+    }
+    rep_.contacts_formed += static_cast<int>(formed.size());
+    set_bodies(x);
+    def_x_.clear();
+    def_th_.clear();
+    return true;
+  }
+
+  // The bodies take the shape of their quasi-static deformation when it exceeds
+  // reshape_tol somewhere (the hydrodynamics and the contacts then see the deformed
+  // shape; a new far-field inversion).
+  void reshape_if_needed() {
+    double worst = 0;
+    for (const auto& d : def_x_) worst = std::max(worst, d.norm());
+    if (worst <= reshape_tol()) return;
+    const auto xr = positions();
+    auto x = xr;
+    contact::ContactSet lab = lab_contacts();
+    for (int k = 0; k < n_; ++k) x[k] += def_x_[k];
+    // Each body's deformation ignores the others: not where it would carry a pair of
+    // different bodies to contact (the event location handles that pair rigidly).
+    for (const auto& [a, b] : cross_)
+      if ((x[b] - x[a]).norm() - 2.0 < event_tol_) return;
+    ff_.advance_springs(xr, x, def_th_, lab);
+    contacts_ = lab;
+    set_bodies(x);
+    def_x_.clear();
+    def_th_.clear();
+    ++rep_.rigid_reshapes;
+  }
+  double reshape_tol() const { return s_.rigid_reshape_tol; }
+
+  // ---------------------------------------------------------------- yield monitor
+  // Quasi-static elastic deformation of every body with bonds under the loads of the
+  // rigid motion: K delta = f, K = the bonds' stiffness (JKR normal, E13-E15 springs,
+  // symmetrized), f = hydrodynamic + colloidal load on each particle (zero in sum over a
+  // body). The first particle of each body is held (it takes the rigid modes). Springs
+  // and gaps are then evaluated at x + delta.
+  void monitor(const std::vector<Vec3>& x) {
+    const contact::ContactSet cs = lab_contacts();
+    if (cs.empty()) return;
+    VecX fc;
+    contact::Jacobian J;
+    ff_.evaluate(x, cs, fc, &J);
+    const VecX f = fc + hydro_.particle_loads(dV_last_);
+    // Held DOFs: the first particle of every body; the others are numbered in order.
+    std::vector<int> dof(static_cast<size_t>(n_), -1);
+    int m = 0;
+    for (const auto& grp : groups_)
+      for (size_t i = 1; i < grp.size(); ++i) dof[grp[i]] = 6 * (m++);
+    if (m == 0) return;
+    std::vector<Eigen::Triplet<double>> t;
+    auto add = [&](int p, int q, int r0, int c0, const Eigen::Ref<const MatX>& blk) {
+      if (dof[p] < 0 || dof[q] < 0) return;
+      for (int i = 0; i < blk.rows(); ++i)
+        for (int j = 0; j < blk.cols(); ++j)
+          if (blk(i, j) != 0) t.emplace_back(dof[p] + r0 + i, dof[q] + c0 + j, blk(i, j));
+    };
+    for (const auto& c : cs.pairs()) {  // JKR normal stiffness k n n^T (K = -dF/dx)
+      const Vec3 d = x[c.b] - x[c.a];
+      const double r = d.norm();
+      const Vec3 nrm = d / r;
+      const Mat3 kn = -ff_.central_force(r - 2.0, true).slope * nrm * nrm.transpose();
+      add(c.a, c.a, 0, 0, kn);
+      add(c.b, c.b, 0, 0, kn);
+      add(c.a, c.b, 0, 0, -kn);
+      add(c.b, c.a, 0, 0, -kn);
+    }
+    // Van der Waals between unbonded particles of one body: a negative stiffness,
+    // comparable with the springs' within a fraction of a radius (2 A'/h^3).
+    for (const auto& cb : J.central) {
+      if (body_of_[cb.a] != body_of_[cb.b] || cs.contains(cb.a, cb.b)) continue;
+      const Mat3 kv = -cb.k;
+      add(cb.a, cb.a, 0, 0, kv);
+      add(cb.b, cb.b, 0, 0, kv);
+      add(cb.a, cb.b, 0, 0, -kv);
+      add(cb.b, cb.a, 0, 0, -kv);
+    }
+    for (const auto& sb : J.springs) {
+      const Eigen::Matrix<double, 12, 12> Ks = -0.5 * (sb.j + sb.j.transpose());
+      const int ids[2] = {sb.a, sb.b};
+      for (int u = 0; u < 2; ++u)
+        for (int v = 0; v < 2; ++v) add(ids[u], ids[v], 0, 0, Ks.block<6, 6>(6 * u, 6 * v));
+    }
+    Eigen::SparseMatrix<double> K(6 * m, 6 * m);
+    K.setFromTriplets(t.begin(), t.end());
+    VecX rhs(6 * m);
+    for (int k = 0; k < n_; ++k)
+      if (dof[k] >= 0) rhs.segment<6>(dof[k]) = f.segment<6>(6 * k);
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(K);
+    if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0)) {
+      // A van der Waals pair inside a body is stiffer than the bonds that hold it
+      // apart: the cluster restructures, which only the flexible integrator describes.
+      handover_ = "a cluster is not stable under its loads (stiffness not positive definite)";
+      def_x_.clear();
+      def_th_.clear();
+      return;
+    }
+    const VecX delta = ldlt.solve(rhs);
+    std::vector<Vec3> dx(static_cast<size_t>(n_), Vec3::Zero()), dth(static_cast<size_t>(n_), Vec3::Zero());
+    for (int k = 0; k < n_; ++k)
+      if (dof[k] >= 0) {
+        dx[k] = delta.segment<3>(dof[k]);
+        dth[k] = delta.segment<3>(dof[k] + 3);
+      }
+    // The deformation without its rigid part (held particles), per body: best-fit
+    // translation and infinitesimal rotation of the particle displacements removed.
+    for (const auto& grp : groups_) {
+      if (grp.size() < 2) continue;
+      Vec3 c = Vec3::Zero(), t = Vec3::Zero();
+      for (int k : grp) {
+        c += x[k];
+        t += dx[k];
+      }
+      c /= static_cast<double>(grp.size());
+      t /= static_cast<double>(grp.size());
+      Mat3 I = Mat3::Zero();
+      Vec3 L = Vec3::Zero();
+      for (int k : grp) {
+        const Vec3 r = x[k] - c;
+        I += r.squaredNorm() * Mat3::Identity() - r * r.transpose();
+        L += r.cross(dx[k] - t);
+      }
+      const Vec3 w = I.ldlt().solve(L);
+      for (int k : grp) {
+        dx[k] -= t + w.cross(x[k] - c);
+        dth[k] -= w;
+      }
+    }
+    def_x_ = dx;
+    def_th_ = dth;
+    double ratio = 0;
+    for (const auto& c : cs.pairs()) {
+      const Vec3 d1 = (x[c.b] + dx[c.b]) - (x[c.a] + dx[c.a]);
+      if (d1.norm() - 2.0 < kMinBondGap) {
+        handover_ = "the linear deformation of a bond leaves the JKR range";
+        def_x_.clear();
+        def_th_.clear();
+        return;
+      }
+      contact::SpringState st = c.spring;
+      st.rod_a = contact::rotate(dth[c.a], st.rod_a);
+      st.rod_b = contact::rotate(dth[c.b], st.rod_b);
+      st.torsion += (dth[c.b] - dth[c.a]).dot(d1.normalized());
+      const contact::SpringStrain xi = contact::spring_strain(model_, d1, st);
+      ratio = std::max({ratio, xi.xi_ab.norm() / model_.xi_max, xi.xi_ba.norm() / model_.xi_max,
+                        std::abs(st.torsion) / model_.phi_max});
+    }
+    for (const auto& grp : groups_)
+      for (size_t i = 0; i < grp.size(); ++i)
+        for (size_t j = i + 1; j < grp.size(); ++j) {
+          const int a = grp[i], b = grp[j];
+          if ((x[b] - x[a]).norm() - 2.0 > 0.5 || cs.contains(std::min(a, b), std::max(a, b))) continue;
+          if (((x[b] + dx[b]) - (x[a] + dx[a])).norm() - 2.0 <= 0) {
+            handover_ = "an unbonded pair of one cluster would come into contact";
+            def_x_.clear();  // the linear deformation would overlap them: not handed over
+            def_th_.clear();
+            return;
+          }
+        }
+    max_ratio_ = std::max(max_ratio_, ratio);
+    if (ratio > kYieldFraction) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "a spring would reach %.0f%% of its yield limit", 100 * ratio);
+      handover_ = buf;
+      return;
+    }
+  }
+
+  void frame(const std::vector<Vec3>& x) {
+    if (traj_) traj_->frame(t_, rep_.steps, x, contacts_.size());
+  }
+
+  static hydro::HydroParams hydro_params_for_dem(const RunConfig& cfg) {
+    hydro::HydroParams p = dem_hydro_params(cfg);
+    return p;
+  }
+
+  // A spring within this fraction of its yield limit ends the rigid description: the
+  // quasi-static estimate is evaluated once per step, and a load can grow within one
+  // step; 0.8 leaves that margin.
+  static constexpr double kYieldFraction = 0.8;
+  // A bond predicted below this gap (units of a; the JKR zero-load gap is -6.3e-4 a)
+  // is outside the linear regime of the monitor.
+  static constexpr double kMinBondGap = -0.005;
+
+  double t_ = 0;
+  EncounterSystem& sys_;
+  const RunConfig& cfg_;
+  DemSettings s_;
+  contact::ContactModel model_;
+  contact::ForceField ff_;
+  hydro::RigidBodyHydro hydro_;
+  TrajectoryWriter* traj_;
+  int n_;
+  contact::ContactSet contacts_;  // rods in the body frames (the lab at the last set_bodies)
+  std::vector<std::vector<int>> groups_;
+  std::vector<int> body_of_;
+  std::vector<std::pair<int, int>> cross_;
+  VecX y_, k1_, dV_last_;
+  std::vector<Vec3> def_x_, def_th_;  // last quasi-static deformation (lab, rigid part removed)
+  bool k1_valid_ = false, after_reject_ = false;
+  double event_tol_ = 0, max_ratio_ = 0;
+  std::string handover_;
+  DemReport rep_;
+};
+
+}  // namespace
+
+RigidRun simulate_rigid(EncounterSystem& sys, double t0, double duration, const RunConfig& cfg,
+                        const DemSettings& s, TrajectoryWriter* traj) {
+  RigidEngine e(sys, cfg, s, traj, t0);
+  return e.run(duration);
+}
+
+}  // namespace shearagg::dem

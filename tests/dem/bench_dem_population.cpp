@@ -1,0 +1,75 @@
+// Benchmark (issue 11): one full E20 encounter of a big aggregate taken from a
+// population snapshot with a monomer, as the reference run's workload (a big aggregate
+// meeting a monomer: its rate grows as R_ij^3).
+// Usage: bench_dem_population SNAPSHOT.h5 AGGREGATE_ID [integrator=implicit] [fraction=1] [tol=config]
+// Placement: E7 offset (0.2, 0.35) R_ij, 5 R_ij upstream; orientation as stored.
+// fraction < 1 simulates that fraction of the E20 duration and extrapolates linearly
+// (marked ~). Prints one Markdown row; the diagnostics go to stderr.
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "dem_test_util.hpp"
+#include "population/geometry.hpp"
+#include "population/snapshot_io.hpp"
+
+using namespace shearagg;
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: bench_dem_population SNAPSHOT AGGREGATE_ID [integrator] [fraction] [tol]\n");
+    return 2;
+  }
+  try {
+    const Population pop = read_population(argv[1]);
+    const std::int64_t id = std::atoll(argv[2]);
+    const std::string integrator = argc > 3 ? argv[3] : "implicit";
+    const double fraction = argc > 4 ? std::atof(argv[4]) : 1.0;
+    const Aggregate* big = nullptr;
+    for (const auto& a : pop.aggregates)
+      if (a.id == id) big = &a;
+    if (!big) {
+      std::fprintf(stderr, "no aggregate %lld\n", static_cast<long long>(id));
+      return 2;
+    }
+    const RunConfig cfg = testing::dem_config(pop.population_label);
+    dem::DemSettings s = dem::DemSettings::from_config(cfg);
+    s.integrator = integrator;
+    s.quiet = false;
+    if (argc > 5) s.tol = std::atof(argv[5]);
+    Aggregate mono;
+    mono.x = {Vec3::Zero()};
+    const double R = outer_radius(*big) + 1.0;
+    const Vec3 off(0.2 * R, 0.35 * R, -5 * R);
+    dem::EncounterSystem sys;
+    sys.id_i = big->id;
+    sys.id_j = -2;
+    sys.n_i = big->size();
+    sys.n_j = 1;
+    Vec3 c = Vec3::Zero();
+    for (const auto& p : big->x) c += p;
+    c /= big->size();
+    for (const auto& p : big->x) {
+      sys.x.push_back(p - c);
+      sys.origin.push_back(0);
+    }
+    sys.bonds = big->bonds;
+    sys.x.push_back(off);
+    sys.origin.push_back(1);
+    Event ev;
+    ev.offset = off;
+    ev.radius_i = outer_radius(*big);
+    ev.radius_j = 1.0;
+    const double duration = dem::encounter_duration(ev, cfg.dem.n_rot);
+    const dem::DemReport rep = dem::simulate(sys, fraction * duration, cfg, s);
+    std::fprintf(stderr, "%s\n", rep.to_json().dump().c_str());
+    std::string oc;
+    dem::split_components(sys, &oc);
+    const char* mark = fraction < 1 ? "~" : "";
+    std::printf("| %s | %d + 1 | %s | %s | %s%.0f | %s%.1f |\n", pop.population_label.c_str(), big->size(), integrator.c_str(),
+                fraction < 1 ? "(partial)" : oc.c_str(), mark, rep.steps / fraction, mark, rep.wall_seconds / fraction);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_dem_population: %s\n", e.what());
+    return 1;
+  }
+}

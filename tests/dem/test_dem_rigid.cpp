@@ -1,0 +1,90 @@
+// The rigid-cluster integrator (in development, rigid_clusters.hpp) where it is proven,
+// against the yardstick (tests/data/dem/yardstick, tol 1e-6 with the far field exact at
+// every evaluation), and the trajectory writer's frame rule.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.hpp"
+#include "dem/trajectory.hpp"
+#include "reference_cases.hpp"
+
+using namespace shearagg;
+using namespace shearagg::testing;
+
+TEST(RigidClusters, DoubletEncounterMatchesTheYardstick) {
+  // A whole E20 monomer-monomer encounter of population B: the bonded doublet tumbles
+  // for ~100/gammadot. Measured 2026-12-16: 484 steps, 2.6e-4 a from the yardstick
+  // (the default implicit integrator: 9484 steps, 2.7e-2 a).
+  const StoredResult ref = read_stored(std::string(SHEARAGG_TEST_DATA) + "/dem/yardstick/whole-1+1-B.json");
+  RunOverrides o;
+  o.integrator = "rigid";
+  dem::DemReport rep;
+  const StoredResult r = run_case(ref.input, o, &rep);
+  const double d = max_deviation(r.x, ref.x);
+  std::printf("rigid: %lld steps, max |dx| %.2e a from the yardstick\n", static_cast<long long>(r.steps), d);
+  EXPECT_EQ(r.bonds, ref.bonds);
+  EXPECT_EQ(rep.rigid_handovers, 0) << "a doublet's spring loads stay far below yield";
+  // 1e-3 a: four times the measured deviation (round-off in the step sequence across
+  // builds), and 27x below the default integrator's deviation on the same encounter.
+  EXPECT_LT(d, 1e-3);
+  EXPECT_LT(r.steps, ref.steps / 10);
+}
+
+TEST(RigidClusters, MonomerOntoADimerKeepsTheBondedGraph) {
+  // Capture of a monomer by a bonded dimer (golden case): same bonds as the default,
+  // particles conserved, final positions within the default's own deviation from a
+  // tight solution (measured: rigid 7.0e-4 a, default 1.2e-3 a from tol 1e-6 with an
+  // exact far field; rigid against the stored default 1.9e-3 a). Bound 5e-3 a.
+  const StoredResult ref = read_stored(std::string(SHEARAGG_TEST_DATA) + "/dem/golden/monomer-dimer-B.json");
+  RunOverrides o;
+  o.integrator = "rigid";
+  const StoredResult r = run_case(ref.input, o);
+  ASSERT_EQ(r.x.size(), ref.x.size());
+  EXPECT_EQ(r.bonds, ref.bonds);
+  EXPECT_LT(max_deviation(r.x, ref.x), 5e-3);
+}
+
+TEST(RigidClusters, RefusesPopulationA) {
+  // Population A's contacts roll and slide freely: its clusters are not rigid.
+  const RunConfig cfg = dem_config("A");
+  auto sys = make_system({Vec3(0, 0, -1), Vec3(0, 0, 1)}, {Vec3(0.4, 0.8, -3.8)}, false);
+  dem::DemSettings s = dem::DemSettings::from_config(cfg);
+  s.integrator = "rigid";
+  try {
+    dem::simulate(sys, 1.0, cfg, s);
+    FAIL() << "population A accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Usage);
+  }
+}
+
+TEST(Trajectory, OneFramePerStepCountAndNothingLeftOnDiscard) {
+  const std::string dir = ::testing::TempDir();
+  const std::string path = dir + "/shearagg_traj_test.xyz";
+  const Units u = Units::from_physical(5e-7, 10.0, 1e-3);
+  {
+    dem::TrajectoryWriter w(path, u, {0, 1});
+    const std::vector<Vec3> x = {Vec3::Zero(), Vec3(2, 0, 0)};
+    w.frame(0.0, 0, x, 0);
+    w.frame(0.1, 0, x, 0);  // a rejected step: the count did not advance
+    w.frame(0.2, 1, x, 1);
+    w.close();
+  }
+  std::ifstream in(path);
+  int headers = 0;
+  std::string line, first_time, second_time;
+  while (std::getline(in, line))
+    if (line.rfind("Properties=", 0) == 0) ++headers;
+  EXPECT_EQ(headers, 2);
+  std::filesystem::remove(path);
+  {
+    dem::TrajectoryWriter w(path, u, {0});
+    w.frame(0.0, 0, {Vec3::Zero()}, 0);
+    w.discard();
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+}
