@@ -47,7 +47,7 @@ RunConfig parse_config(json doc, const std::string& source) {
   const json& b = doc["springs"];
   c.springs = {b["k_t"], b["k_phi"], b["xi_max"], b["phi_max"], b["yield"]};
   const json& h = doc["hydrodynamics"];
-  c.hydro = {h["lubrication_cutoff"], h["lubrication_range"], h["far_field_refresh"]};
+  c.hydro = {h["lubrication_cutoff"], h["lubrication_range"], h["far_field_refresh"], h["far_field_coupling"]};
   const json& m = doc["mc"];
   c.mc = {m["eps_monomer"], m["eps_other"], m["start_distance_factor"], m["doubling_threshold"],
           m["orientation"], m["kernel"], m["kernel_coefficient"]};

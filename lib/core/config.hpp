@@ -45,6 +45,7 @@ struct HydroConfig {
   double lubrication_cutoff;  // delta, m
   double lubrication_range;   // m
   double far_field_refresh;   // fraction
+  std::string far_field_coupling;  // "exact" | "reused" (docs/hydro.md "Two aggregates")
 };
 
 struct McConfig {

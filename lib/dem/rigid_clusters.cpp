@@ -463,7 +463,7 @@ class RigidEngine {
     double ratio = 0;
     for (const auto& c : cs.pairs()) {
       const Vec3 d1 = (x[c.b] + dx[c.b]) - (x[c.a] + dx[c.a]);
-      if (d1.norm() - 2.0 < kMinBondGap) {
+      if (d1.norm() - 2.0 < kMinBondGap || d1.norm() - 2.0 > 0.5 * model_.h_po) {
         handover_ = "the linear deformation of a bond leaves the JKR range";
         def_x_.clear();
         def_th_.clear();
@@ -511,8 +511,8 @@ class RigidEngine {
   // quasi-static estimate is evaluated once per step, and a load can grow within one
   // step; 0.8 leaves that margin.
   static constexpr double kYieldFraction = 0.8;
-  // A bond predicted below this gap (units of a; the JKR zero-load gap is -6.3e-4 a)
-  // is outside the linear regime of the monitor.
+  // A bond predicted below this gap (units of a; the JKR zero-load gap is -6.3e-4 a),
+  // or beyond half the pull-off gap, is outside the linear regime of the monitor.
   static constexpr double kMinBondGap = -0.005;
 
   double t_ = 0;

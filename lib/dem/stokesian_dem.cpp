@@ -85,6 +85,7 @@ class Engine {
         hs_(dem_hydro_params(cfg)),
         n_(sys.size()) {
     x_ = sys.x;
+    if (cfg.hydro.far_field_coupling == "exact") hs_.set_groups(sys.origin);
     contact::add_bonds(contacts_, sys.bonds, 0, model_);
     event_tol_ = s_.event_tol > 0 ? s_.event_tol : 0.1 * model_.z0;
     traj_ = traj;

@@ -142,6 +142,29 @@ inline double taper(double x) {
 }
 }  // namespace
 
+Eigen::MatrixXd grand_mobility(const std::vector<Eigen::Vector3d>& y, double a, double mu, bool stresslets_first) {
+  const int n = static_cast<int>(y.size()), n5 = 5 * n;
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(11 * n, 11 * n);
+  auto g = [&](int k, int l) { return !stresslets_first ? 11 * k + l : (l < 6 ? n5 + 6 * k + l : 5 * k + (l - 6)); };
+  auto place = [&](int ka, int kb, const Block11& B) {
+    for (int i = 0; i < 11; ++i) {
+      const int gi = g(ka, i);
+      for (int j = 0; j < 11; ++j) M(gi, g(kb, j)) = B(i, j);
+    }
+  };
+  const Block11 self = pair_block(mobility_self_scalars(a, mu), Eigen::Vector3d::UnitX(), true);
+  for (int k = 0; k < n; ++k) place(k, k, self);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const Eigen::Vector3d r = y[j] - y[i];
+      const double d = r.norm();
+      const Block11 B = pair_block(mobility_pair_scalars(d, a, mu), r / d, false);
+      place(i, j, B);
+      place(j, i, B.transpose());
+    }
+  return M;
+}
+
 bool near_field_blocks(const HydroParams& p, const Eigen::Vector3d& r, Block11* aa, Block11* ab, Block11* bb) {
   const double a = p.radius, mu = p.viscosity;
   const double dist = r.norm();

@@ -7,6 +7,8 @@
 // (S = minus the particle stresslet of the bulk stress). The pair scalars are those of
 // MODEL.md section 3 with d from the responding particle to the source particle.
 #pragma once
+#include <vector>
+
 #include "hydro/params.hpp"
 #include "hydro/resistance_functions.hpp"
 #include "hydro/tensors.hpp"
@@ -42,6 +44,13 @@ PairScalars lubrication_scalars_tabulated(double s);
 // Extract the 22 resistance scalars (KK normalisation, radius 1, viscosity mu) from a
 // 22 x 22 grand resistance of a pair along +x in the per-particle [F, T, S] layout.
 PairScalars extract_pair_scalars(const Eigen::Matrix<double, 22, 22>& R, double viscosity);
+
+// Far-field grand mobility (11 n x 11 n) of equal spheres at positions y: self blocks
+// and pair blocks (mobility_*_scalars, pair_block with d from i to j in block (i, j)).
+// Layout: per particle [F, T, S] (stresslets_first = false) or [S (5 n); FT (6 n)], the
+// order whose Cholesky factor gives the FT Schur complement directly.
+Eigen::MatrixXd grand_mobility(const std::vector<Eigen::Vector3d>& y, double radius, double viscosity,
+                               bool stresslets_first = false);
 
 // Near-field blocks of one pair at centre offset r = x_b - x_a (E8, near field): the
 // tabulated lubrication scalars at s = 2 + max(h, lubrication_cutoff) (frozen below the

@@ -48,23 +48,6 @@ Eigen::Matrix<double, 11, 5> strain_block(const Vec3& r) {
   return c;
 }
 
-// Grand mobility (11n x 11n, per-particle layout) of the particles at y.
-MatX mobility(const std::vector<Vec3>& y, double a, double mu) {
-  const int n = static_cast<int>(y.size());
-  MatX M = MatX::Zero(11 * n, 11 * n);
-  const Block11 self = pair_block(mobility_self_scalars(a, mu), Vec3::UnitX(), true);
-  for (int i = 0; i < n; ++i) M.block<11, 11>(11 * i, 11 * i) = self;
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) {
-      const Vec3 r = y[j] - y[i];
-      const double d = r.norm();
-      const Block11 B = pair_block(mobility_pair_scalars(d, a, mu), r / d, false);
-      M.block<11, 11>(11 * i, 11 * j) = B;
-      M.block<11, 11>(11 * j, 11 * i) = B.transpose();
-    }
-  return M;
-}
-
 }  // namespace
 
 RigidBodyHydro::RigidBodyHydro(HydroParams params) : p_(params) {
@@ -116,7 +99,7 @@ void RigidBodyHydro::set_bodies(const std::vector<std::vector<int>>& groups, con
   // Body 0 in its frame: far field inverted once, products precomputed.
   std::vector<Vec3> y0;
   for (int k : groups_[0]) y0.push_back(xi_[k]);
-  const MatX M00 = mobility(y0, p_.radius, p_.viscosity);
+  const MatX M00 = grand_mobility(y0, p_.radius, p_.viscosity);
   const Eigen::LLT<MatX> llt(M00);
   if (llt.info() != Eigen::Success)
     fail(ErrorKind::Numerical, "hydro: far-field grand mobility of a rigid body is not positive definite");
@@ -215,7 +198,7 @@ void RigidBodyHydro::evaluate(const std::vector<Vec3>& X, const std::vector<Mat3
     }
     std::vector<Vec3> yr;
     for (int k : rest_) yr.push_back(y_[k]);
-    MatX S = mobility(yr, a, mu);
+    MatX S = grand_mobility(yr, a, mu);
     Z_.noalias() = Minv00_ * M0R_;
     S.noalias() -= M0R_.transpose() * Z_;
     S_llt_.compute(S);

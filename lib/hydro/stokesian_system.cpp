@@ -122,8 +122,32 @@ void StokesianSystem::invalidate_far_field() {
   }
 }
 
+void StokesianSystem::set_groups(const std::vector<int>& group_of) {
+  if (p_.stresslets && !group_of.empty())
+    fail(ErrorKind::Internal, "hydro: grouped far field without stresslets only (HydroParams::stresslets)");
+  group_of_ = group_of;
+  g0_.clear();
+  g1_.clear();
+  std::vector<int> a, b;
+  for (size_t k = 0; k < group_of.size(); ++k) {
+    if (group_of[k] != 0 && group_of[k] != 1) fail(ErrorKind::Internal, "hydro: group ids must be 0 or 1");
+    (group_of[k] == 0 ? a : b).push_back(static_cast<int>(k));
+  }
+  if (b.size() > a.size()) std::swap(a, b);
+  if (!b.empty() && static_cast<int>(b.size()) <= max_coupled_particles) {
+    g0_ = a;
+    g1_ = b;
+  }
+  g0_valid_ = false;
+  far_valid_ = false;
+}
+
 void StokesianSystem::set_positions(const std::vector<Eigen::Vector3d>& x) {
   validate(x);
+  if (grouped_active() && x.size() == group_of_.size()) {
+    set_positions_grouped(x);
+    return;
+  }
   Eigen::Matrix3d Q;
   const FarFieldAction act = far_field_action(x, &Q);
   n_ = static_cast<int>(x.size());
@@ -139,28 +163,172 @@ void StokesianSystem::set_positions(const std::vector<Eigen::Vector3d>& x) {
   assemble_R_FU();
 }
 
-void StokesianSystem::build_far_field() {
-  const int N = n_, n5 = 5 * N, n11 = 11 * N;
+namespace {
+Eigen::Vector3d centroid(const std::vector<Eigen::Vector3d>& x) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : x) c += p;
+  return c / static_cast<double>(x.size());
+}
+}  // namespace
+
+// Two groups: the far field of g0 (reference frame, turned by G0Q_) and the exact
+// coupling to g1 by the Schur complement (set_groups). All blocks are computed in the
+// reference frame of g0, y = Q^T (x - c) + c_ref, and R_FU^inf is turned to the lab.
+void StokesianSystem::set_positions_grouped(const std::vector<Eigen::Vector3d>& x) {
+  n_ = static_cast<int>(x.size());
+  x_ = x;
+  const int N0 = static_cast<int>(g0_.size()), N1 = static_cast<int>(g1_.size());
   const double a = p_.radius, mu = p_.viscosity;
-  Mfac_.setZero(n11, n11);
-  // global index of local block index l of particle k
-  auto g = [n5](int k, int l) { return l < 6 ? n5 + 6 * k + l : 5 * k + (l - 6); };
-  const Block11 self = pair_block(mobility_self_scalars(a, mu), Eigen::Vector3d::UnitX(), true);
-  auto place = [&](int ka, int kb, const Block11& B) {
-    for (int i = 0; i < 11; ++i) {
-      const int gi = g(ka, i);
-      for (int j = 0; j < 11; ++j) Mfac_(gi, g(kb, j)) = B(i, j);
+  std::vector<Eigen::Vector3d> x0(static_cast<size_t>(N0)), x1(static_cast<size_t>(N1));
+  for (int k = 0; k < N0; ++k) x0[k] = x[g0_[k]];
+  for (int l = 0; l < N1; ++l) x1[l] = x[g1_[l]];
+  // Reuse rule for g0 alone (as far_field_action for the whole set).
+  bool rebuild = !g0_valid_ || !(p_.refresh_fraction > 0);
+  if (!rebuild) {
+    double keep = max_pair_change(x0_ref_, x0, G0Q_);
+    stats_.last_max_change = keep;
+    if (keep > p_.refresh_fraction) {
+      const Eigen::Matrix3d Q = best_rotation(x0_ref_, x0);
+      keep = max_pair_change(x0_ref_, x0, Q);
+      stats_.last_max_change = keep;
+      if (keep <= p_.refresh_fraction) {
+        G0Q_ = Q;
+        ++stats_.far_field_rotations;
+      } else {
+        rebuild = true;
+      }
     }
-  };
-  for (int k = 0; k < N; ++k) place(k, k, self);
-  for (int i = 0; i < N; ++i)
-    for (int j = i + 1; j < N; ++j) {
-      const Eigen::Vector3d r = x_[j] - x_[i];
-      const double dist = r.norm();
-      const Block11 B = pair_block(mobility_pair_scalars(dist, a, mu), r / dist, false);
-      place(i, j, B);
-      place(j, i, B.transpose());
+  }
+  if (rebuild) {
+    const int n5 = 5 * N0, n6 = 6 * N0, n11 = 11 * N0;
+    G0fac_ = grand_mobility(x0, a, mu, true);
+    auto g = [n5](int k, int l) { return l < 6 ? n5 + 6 * k + l : 5 * k + (l - 6); };
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(G0fac_);
+    if (llt.info() != Eigen::Success)
+      fail(ErrorKind::Numerical, "hydro: far-field grand mobility is not positive definite (overlapping particles?)");
+    // The explicit inverse (per-particle layout): every call then needs one product
+    // M_00^-1 M_01 (a matrix product, several times faster than triangular solves).
+    Eigen::MatrixXd Ip = Eigen::MatrixXd::Identity(n11, n11);
+    G0fac_.triangularView<Eigen::Lower>().solveInPlace(Ip);
+    G0fac_.triangularView<Eigen::Lower>().transpose().solveInPlace(Ip);
+    G0inv_.resize(n11, n11);
+    std::vector<int> perm(static_cast<size_t>(n11));
+    for (int k = 0; k < N0; ++k)
+      for (int l = 0; l < 11; ++l) perm[11 * k + l] = g(k, l);
+    for (int j = 0; j < n11; ++j)
+      for (int i = 0; i < n11; ++i) G0inv_(i, j) = Ip(perm[i], perm[j]);
+    G0uu_.resize(n6, n6);
+    for (int i = 0; i < N0; ++i)
+      for (int j = 0; j < N0; ++j) G0uu_.block<6, 6>(6 * i, 6 * j) = G0inv_.block<6, 6>(11 * i, 11 * j);
+    // M_00^-1 [0; E_q] (the strain part of R_FE) for the five basis tensors.
+    G0e_.setZero(n11, 5);
+    for (int k = 0; k < N0; ++k) G0e_ += G0inv_.middleCols<5>(11 * k + 6);
+    x0_ref_ = x0;
+    G0Q_.setIdentity();
+    G0c_ref_ = centroid(x0);
+    g0_valid_ = true;
+    ++stats_.far_field_builds;
+    stats_.last_max_change = 0;
+  } else {
+    ++stats_.far_field_reuses;
+  }
+  G0c_ = centroid(x0);
+  const Eigen::Matrix3d QT = G0Q_.transpose();
+  auto body = [&](const Eigen::Vector3d& p) { return Eigen::Vector3d(QT * (p - G0c_) + G0c_ref_); };
+  std::vector<Eigen::Vector3d> y0(static_cast<size_t>(N0)), y1(static_cast<size_t>(N1));
+  for (int k = 0; k < N0; ++k) y0[k] = body(x0[k]);
+  for (int l = 0; l < N1; ++l) y1[l] = body(x1[l]);
+  // Exact coupling: M_01 (per-particle layout), M_11, Z = M_00^-1 M_01, S.
+  Eigen::MatrixXd M01(11 * N0, 11 * N1);
+  for (int k = 0; k < N0; ++k)
+    for (int l = 0; l < N1; ++l) {
+      const Eigen::Vector3d r = y1[l] - y0[k];
+      const double d = r.norm();
+      M01.block<11, 11>(11 * k, 11 * l) = pair_block(mobility_pair_scalars(d, a, mu), r / d, false);
     }
+  Eigen::MatrixXd S = grand_mobility(y1, a, mu);
+  GZ_.noalias() = G0inv_ * M01;
+  S.noalias() -= M01.transpose() * GZ_;
+  GS_.compute(S);
+  if (GS_.info() != Eigen::Success)
+    fail(ErrorKind::Numerical, "hydro: Schur complement of the coupled far field is not positive definite");
+  // FT blocks of M^-1, turned to the lab frame: the kept block D0 M00^-1 D0^T is
+  // turned only when the rotation changes; the rank-11 N1 correction is formed from
+  // the turned rows of Z.
+  if (rebuild || !G0Q_.isApprox(G0uu_lab_Q_, 0.0)) {
+    G0uu_lab_.resize(G0uu_.rows(), G0uu_.cols());
+    if (G0Q_.isIdentity(0.0)) {
+      G0uu_lab_ = G0uu_;
+    } else {
+      for (int i = 0; i < 2 * N0; ++i)
+        for (int j = 0; j < 2 * N0; ++j)
+          G0uu_lab_.block<3, 3>(3 * i, 3 * j).noalias() = G0Q_ * G0uu_.block<3, 3>(3 * i, 3 * j) * QT;
+    }
+    G0uu_lab_Q_ = G0Q_;
+  }
+  const Eigen::MatrixXd Sinv = GS_.solve(Eigen::MatrixXd::Identity(11 * N1, 11 * N1));
+  Eigen::MatrixXd Zl(6 * N0, 11 * N1);  // FT rows of Z, turned
+  for (int k = 0; k < 2 * N0; ++k) Zl.middleRows<3>(3 * k) = G0Q_ * GZ_.middleRows<3>(11 * (k / 2) + 3 * (k % 2));
+  Eigen::MatrixXd Sl(11 * N1, 6 * N1);  // FT columns of S^-1, turned (columns)
+  for (int m = 0; m < 2 * N1; ++m) Sl.middleCols<3>(3 * m) = Sinv.middleCols<3>(11 * (m / 2) + 3 * (m % 2)) * QT;
+  const Eigen::MatrixXd T = Zl * Sinv;  // 6 N0 x 11 N1
+  Eigen::MatrixXd B11(6 * N1, 6 * N1);  // D1 S^-1_FT,FT D1^T
+  for (int l = 0; l < 2 * N1; ++l) B11.middleRows<3>(3 * l) = G0Q_ * Sl.middleRows<3>(11 * (l / 2) + 3 * (l % 2));
+  const Eigen::MatrixXd B01 = -(Zl * Sl);  // 6 N0 x 6 N1
+  bool contiguous = true;  // g0 = 0 .. N0-1, g1 = N0 .. N-1 (the DEM's layout)
+  for (int k = 0; k < N0 && contiguous; ++k) contiguous = g0_[k] == k;
+  Rinf_uu_.resize(6 * n_, 6 * n_);
+  if (contiguous) {
+    Rinf_uu_.topLeftCorner(6 * N0, 6 * N0) = G0uu_lab_;
+    Rinf_uu_.topLeftCorner(6 * N0, 6 * N0).noalias() += T * Zl.transpose();
+    Rinf_uu_.topRightCorner(6 * N0, 6 * N1) = B01;
+    Rinf_uu_.bottomLeftCorner(6 * N1, 6 * N0) = B01.transpose();
+    Rinf_uu_.bottomRightCorner(6 * N1, 6 * N1) = B11;
+  } else {
+    const Eigen::MatrixXd B00 = G0uu_lab_ + T * Zl.transpose();
+    for (int i = 0; i < N0; ++i)
+      for (int j = 0; j < N0; ++j) Rinf_uu_.block<6, 6>(6 * g0_[i], 6 * g0_[j]) = B00.block<6, 6>(6 * i, 6 * j);
+    for (int i = 0; i < N0; ++i)
+      for (int l = 0; l < N1; ++l) {
+        Rinf_uu_.block<6, 6>(6 * g0_[i], 6 * g1_[l]) = B01.block<6, 6>(6 * i, 6 * l);
+        Rinf_uu_.block<6, 6>(6 * g1_[l], 6 * g0_[i]) = B01.block<6, 6>(6 * i, 6 * l).transpose();
+      }
+    for (int l = 0; l < N1; ++l)
+      for (int m = 0; m < N1; ++m) Rinf_uu_.block<6, 6>(6 * g1_[l], 6 * g1_[m]) = B11.block<6, 6>(6 * l, 6 * m);
+  }
+  far_valid_ = false;  // the single-configuration far field is not in use
+  rfe_valid_ = false;
+  build_lubrication();
+  assemble_R_FU();
+}
+
+Eigen::VectorXd StokesianSystem::grouped_rfe(const Vec5& e_lab) const {
+  const int N0 = static_cast<int>(g0_.size()), N1 = static_cast<int>(g1_.size());
+  const Vec5 e = to_basis(G0Q_.transpose() * from_basis(e_lab) * G0Q_);
+  // M^-1 [0; e] by the block formula: v0 = M_00^-1 e_0, t = Z^T e_0 - e_1, u = S^-1 t,
+  // (M^-1 e)_0 = v0 + Z u, (M^-1 e)_1 = -u.
+  const Eigen::VectorXd v0 = G0e_ * e;
+  Eigen::VectorXd e0 = Eigen::VectorXd::Zero(11 * N0), e1 = Eigen::VectorXd::Zero(11 * N1);
+  for (int k = 0; k < N0; ++k) e0.segment<5>(11 * k + 6) = e;
+  for (int l = 0; l < N1; ++l) e1.segment<5>(11 * l + 6) = e;
+  const Eigen::VectorXd u = GS_.solve(GZ_.transpose() * e0 - e1);
+  const Eigen::VectorXd o0 = v0 + GZ_ * u;
+  Eigen::VectorXd out(6 * n_);
+  for (int k = 0; k < N0; ++k) {
+    out.segment<3>(6 * g0_[k]) = G0Q_ * o0.segment<3>(11 * k);
+    out.segment<3>(6 * g0_[k] + 3) = G0Q_ * o0.segment<3>(11 * k + 3);
+  }
+  for (int l = 0; l < N1; ++l) {
+    out.segment<3>(6 * g1_[l]) = -(G0Q_ * u.segment<3>(11 * l));
+    out.segment<3>(6 * g1_[l] + 3) = -(G0Q_ * u.segment<3>(11 * l + 3));
+  }
+  return out;
+}
+
+void StokesianSystem::build_far_field() {
+  const int N = n_;
+  const double a = p_.radius, mu = p_.viscosity;
+  Mfac_ = grand_mobility(x_, a, mu, true);
   Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(Mfac_);
   if (llt.info() != Eigen::Success)
     fail(ErrorKind::Numerical, "hydro: far-field grand mobility is not positive definite (overlapping particles?)");
@@ -280,7 +448,11 @@ Eigen::VectorXd StokesianSystem::R_FE_E(const Eigen::Matrix3d& G) const {
   const Eigen::VectorXd e = e_inf(G);
   // F^H = -R_uu dU - R_ue eps with eps = -E_inf, so R_FE : E_inf = R_ue e.
   const Vec5 e1 = e.head<5>();  // the same for every particle
-  if (!rfe_valid_ || e1 != rfe_e_) {
+  if (grouped_active() && static_cast<int>(group_of_.size()) == n_) {
+    rfe_far_ = grouped_rfe(e1);
+    rfe_e_ = e1;
+    rfe_valid_ = true;
+  } else if (!rfe_valid_ || e1 != rfe_e_) {
     rfe_far_ = far_field_resistance_apply(e, Eigen::VectorXd::Zero(6 * n_)).tail(6 * n_);
     rfe_e_ = e1;
     rfe_valid_ = true;

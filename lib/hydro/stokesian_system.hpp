@@ -68,6 +68,19 @@ class StokesianSystem {
   // Forces a far-field rebuild at the next set_positions (or now if positions set).
   void invalidate_far_field();
 
+  // Two aggregates, exact coupling (docs/hydro.md "Two aggregates"): group_of[k] in {0, 1}
+  // for every particle (empty: one configuration, the reuse rule above for all pairs).
+  // With groups, only the far field of the larger group is reused (turned with its own
+  // best-fit rotation while it stays rigid to within refresh_fraction); its coupling to
+  // the smaller group and the smaller group itself are exact at every set_positions,
+  // by the Schur complement S = M_11 - M_10 M_00^-1 M_01 (block inversion, exact):
+  // relative motion of the two aggregates costs no rebuild and carries no reuse error.
+  // Used when the smaller group has at most max_coupled_particles (its cost per call
+  // grows as (11 N_1)^3); larger pairs fall back to the single-configuration rule.
+  // Needs HydroParams::stresslets = false (Error(Internal) otherwise).
+  void set_groups(const std::vector<int>& group_of);
+  static constexpr int max_coupled_particles = 24;
+
   int size() const { return n_; }
   const std::vector<Eigen::Vector3d>& positions() const { return x_; }
 
@@ -130,6 +143,24 @@ class StokesianSystem {
   // ordering (stresslet part first).
   Eigen::VectorXd far_field_resistance_apply(const Eigen::VectorXd& eps5, const Eigen::VectorXd& du6) const;
   Eigen::VectorXd stresslets_from_relative(const Eigen::VectorXd& dU, const Eigen::Matrix3d& G) const;
+
+  // Two groups (set_groups).
+  bool grouped_active() const { return !group_of_.empty() && !g1_.empty(); }
+  void set_positions_grouped(const std::vector<Eigen::Vector3d>& x);
+  Eigen::VectorXd grouped_rfe(const Vec5& e_lab) const;
+  std::vector<int> group_of_, g0_, g1_;  // g0_: the reused (larger) group
+  std::vector<Eigen::Vector3d> x0_ref_;  // g0_ positions at its last rebuild
+  Eigen::MatrixXd G0fac_;                // Cholesky factor (lower) of g0's grand mobility, [S; FT] order
+  Eigen::MatrixXd G0inv_;                // g0's M^-1 (11 N_0)^2, per-particle layout, reference frame
+  Eigen::MatrixXd G0uu_;                 // FT block of g0's M^-1 (6 N_0)^2, reference frame
+  Eigen::MatrixXd G0uu_lab_;             // the same turned by G0uu_lab_Q_
+  Eigen::Matrix3d G0uu_lab_Q_ = Eigen::Matrix3d::Zero();
+  Eigen::MatrixXd G0e_;                  // g0's M^-1 E_q (11 N_0 x 5, per-particle layout), reference frame
+  Eigen::Matrix3d G0Q_ = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d G0c_ref_ = Eigen::Vector3d::Zero(), G0c_ = Eigen::Vector3d::Zero();
+  Eigen::MatrixXd GZ_;                   // M_00^-1 M_01, reference frame (11 N_0 x 11 N_1, per-particle layout)
+  Eigen::LLT<Eigen::MatrixXd> GS_;       // Schur complement S
+  bool g0_valid_ = false;
 
   HydroParams p_;
   int n_ = 0;

@@ -2,6 +2,7 @@
 // population snapshot with a monomer, as the reference run's workload (a big aggregate
 // meeting a monomer: its rate grows as R_ij^3).
 // Usage: bench_dem_population SNAPSHOT.h5 AGGREGATE_ID [integrator=implicit] [fraction=1] [tol=config]
+//                             [far_field_refresh=config] [far_field_coupling=config]
 // Placement: E7 offset (0.2, 0.35) R_ij, 5 R_ij upstream; orientation as stored.
 // fraction < 1 simulates that fraction of the E20 duration and extrapolates linearly
 // (marked ~). Prints one Markdown row; the diagnostics go to stderr.
@@ -32,10 +33,12 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "no aggregate %lld\n", static_cast<long long>(id));
       return 2;
     }
-    const RunConfig cfg = testing::dem_config(pop.population_label);
+    nlohmann::json extra = nlohmann::json::object();
+    if (argc > 6) extra["hydrodynamics"]["far_field_refresh"] = std::atof(argv[6]);
+    if (argc > 7) extra["hydrodynamics"]["far_field_coupling"] = argv[7];
+    const RunConfig cfg = testing::dem_config(pop.population_label, extra);
     dem::DemSettings s = dem::DemSettings::from_config(cfg);
     s.integrator = integrator;
-    s.quiet = false;
     if (argc > 5) s.tol = std::atof(argv[5]);
     Aggregate mono;
     mono.x = {Vec3::Zero()};
@@ -66,8 +69,10 @@ int main(int argc, char** argv) {
     std::string oc;
     dem::split_components(sys, &oc);
     const char* mark = fraction < 1 ? "~" : "";
-    std::printf("| %s | %d + 1 | %s | %s | %s%.0f | %s%.1f |\n", pop.population_label.c_str(), big->size(), integrator.c_str(),
-                fraction < 1 ? "(partial)" : oc.c_str(), mark, rep.steps / fraction, mark, rep.wall_seconds / fraction);
+    std::printf("| %s | %d + 1 | %s, tol %g, refresh %g, %s | %s | %s%.0f | %ld | %s%.1f |\n", pop.population_label.c_str(),
+                big->size(), integrator.c_str(), s.tol, cfg.hydro.far_field_refresh, cfg.hydro.far_field_coupling.c_str(),
+                fraction < 1 ? "(partial)" : oc.c_str(), mark, rep.steps / fraction, rep.far_field_builds, mark,
+                rep.wall_seconds / fraction);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_dem_population: %s\n", e.what());
     return 1;

@@ -1,7 +1,7 @@
 // Writes and checks the stored DEM results of tests/data/dem (reference_cases.hpp).
 //   dem_reference golden    OUTDIR [filter]   default integrator and settings (regression)
 //   dem_reference yardstick OUTDIR [filter]   tol 1e-6, far field rebuilt at every evaluation
-//   dem_reference compare   DIR [integrator|-] [tol|-] [far_field_refresh|-] [filter]
+//   dem_reference compare   DIR [integrator|-] [tol|-] [far_field_refresh|-] [filter] [coupling]
 // compare re-runs every stored case of DIR (name containing filter) with the given
 // settings ("-": the configuration's default) and prints, per case, steps, wall time,
 // outcome agreement (bonded graph) and the largest final displacement from the stored
@@ -49,7 +49,7 @@ int write(const std::string& dir, const std::vector<ReferenceCase>& cases, const
 int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr, "usage: dem_reference golden|yardstick OUTDIR [filter] | compare DIR [integrator] [tol] "
-                         "[far_field_refresh] [filter]\n");
+                         "[far_field_refresh] [filter] [exact|reused]\n");
     return 2;
   }
   const std::string mode = argv[1], dir = argv[2];
@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
       o.tol = arg_or(argc, argv, 4, -1);
       o.far_field_refresh = arg_or(argc, argv, 5, -1);
       const std::string filter = argc > 6 ? argv[6] : "";
+      if (argc > 7) o.coupling = argv[7];
       std::printf("| case | N | stored steps | steps (rejected) | wall (s) | same graph | bonds | max final \\|dx\\| (a) | notes |\n");
       std::printf("|---|---|---|---|---|---|---|---|---|\n");
       std::vector<fs::path> files;
@@ -82,13 +83,13 @@ int main(int argc, char** argv) {
         dem::DemReport rep;
         const StoredResult r = run_case(ref.input, o, &rep);
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::string notes;
+        std::string notes = std::to_string(rep.far_field_builds) + " far-field builds";
         if (rep.rigid_used) {
           char buf[256];
           std::snprintf(buf, sizeof buf, "max spring load %.0f%% of yield; %d hand-overs, %.2f/gammadot flexible%s%s",
                         100 * rep.rigid_max_load_ratio, rep.rigid_handovers, rep.rigid_flexible_time,
                         rep.rigid_handovers ? "; last: " : "", rep.rigid_handover_reason.c_str());
-          notes = buf;
+          notes += std::string("; ") + buf;
         }
         std::printf("| %s | %zu | %lld | %lld (%lld) | %.2f | %s | %zu/%zu | %.2e | %s |\n", ref.input.name.c_str(),
                     r.x.size(), static_cast<long long>(ref.steps), static_cast<long long>(r.steps),

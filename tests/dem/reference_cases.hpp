@@ -168,11 +168,13 @@ struct RunOverrides {
   std::string integrator;        // empty: the configuration's default
   double tol = -1;               // < 0: the configuration's default
   double far_field_refresh = -1; // < 0: the configuration's default
+  std::string coupling;          // hydrodynamics.far_field_coupling; empty: the default
 };
 
 inline StoredResult run_case(const ReferenceCase& c, const RunOverrides& o, dem::DemReport* rep_out = nullptr,
                              nlohmann::json extra = nlohmann::json::object()) {
-  if (o.far_field_refresh >= 0) extra["hydrodynamics"] = {{"far_field_refresh", o.far_field_refresh}};
+  if (o.far_field_refresh >= 0) extra["hydrodynamics"]["far_field_refresh"] = o.far_field_refresh;
+  if (!o.coupling.empty()) extra["hydrodynamics"]["far_field_coupling"] = o.coupling;
   const RunConfig cfg = dem_config(c.population, extra);
   dem::DemSettings s = dem::DemSettings::from_config(cfg);
   if (!o.integrator.empty()) s.integrator = o.integrator;
@@ -185,7 +187,10 @@ inline StoredResult run_case(const ReferenceCase& c, const RunOverrides& o, dem:
   r.x = sys.x;
   r.bonds = bond_graph(sys);
   r.steps = rep.steps;
-  r.settings = {{"integrator", s.integrator}, {"tol", s.tol}, {"far_field_refresh", cfg.hydro.far_field_refresh}};
+  r.settings = {{"integrator", s.integrator},
+                {"tol", s.tol},
+                {"far_field_refresh", cfg.hydro.far_field_refresh},
+                {"far_field_coupling", cfg.hydro.far_field_coupling}};
   r.diagnostics = rep.to_json();
   r.diagnostics.erase("wall_seconds");
   return r;

@@ -195,3 +195,39 @@ TEST(RigidBodies, SingleBodyIsRotationInvariant) {
   EXPECT_LT((dV.head<3>() + Vec3(0, 0, X.y()) - m.velocity[0]).norm(), 1e-9);
   EXPECT_LT((dV.tail<3>() + Vec3(0.5, 0, 0) - m.angular_velocity[0]).norm(), 1e-9);
 }
+
+TEST(GroupedFarField, ExactCouplingUnderRelativeMotion) {
+  // Two aggregates (a 12-tree and a 3-tree): the grouped far field (set_groups) keeps
+  // the larger aggregate's far field while it moves rigidly and couples the smaller
+  // one exactly, so after a rigid motion of the big one and an arbitrary motion of the
+  // small one R_FU and R_FE : E equal the far field rebuilt from scratch.
+  const BodySetup s = two_bodies(3, 1.7);
+  HydroParams reuse = params();
+  reuse.refresh_fraction = 0.01;
+  StokesianSystem grouped(reuse), exact(params());  // params(): refresh 0 (rebuild every call)
+  std::vector<int> group_of(s.x.size(), 0);
+  for (int k : s.groups[1]) group_of[k] = 1;
+  grouped.set_groups(group_of);
+  grouped.set_positions(s.x);
+  // Turn and move the big aggregate rigidly, the small one otherwise.
+  const Mat3 Q = Eigen::AngleAxisd(0.9, Vec3(1, 1, 0).normalized()).toRotationMatrix();
+  std::vector<Vec3> x = s.x;
+  for (int k : s.groups[0]) x[k] = Q * s.x[k] + Vec3(0.2, 0.1, -0.3);
+  const Mat3 Q1 = Eigen::AngleAxisd(0.3, Vec3(0, 0, 1)).toRotationMatrix();
+  for (int k : s.groups[1]) x[k] = Q * (Q1 * (s.x[k] - s.x[s.groups[1][0]]) + s.x[s.groups[1][0]]) + Vec3(0.1, 0.3, -0.2);
+  for (size_t i = 0; i < x.size(); ++i)
+    for (size_t j = i + 1; j < x.size(); ++j) ASSERT_GT((x[j] - x[i]).norm(), 2.0 - 1e-9);
+  grouped.set_positions(x);
+  exact.set_positions(x);
+  EXPECT_EQ(grouped.reuse_stats().far_field_builds, 1) << "the big aggregate's far field was kept";
+  EXPECT_EQ(grouped.reuse_stats().far_field_rotations, 1);
+  // Block inversion is exact: agreement to round-off.
+  EXPECT_LT((grouped.R_FU() - exact.R_FU()).norm(), 1e-10 * exact.R_FU().norm());
+  EXPECT_LT((grouped.R_FE_E(1.0) - exact.R_FE_E(1.0)).norm(), 1e-10 * exact.R_FE_E(1.0).norm());
+  // Without groups, the same reuse rule must rebuild (the pair vectors between the
+  // aggregates changed by far more than 1 %).
+  StokesianSystem single(reuse);
+  single.set_positions(s.x);
+  single.set_positions(x);
+  EXPECT_EQ(single.reuse_stats().far_field_builds, 2);
+}
