@@ -4,7 +4,11 @@
 // offset r_c(phi) is found by bisection; the capture efficiency is the captured shear
 // flux over the flux through the disc of radius eps R_ij = 2a (eps = 1):
 //   E = int sin(phi) r_c^3 dphi / int sin(phi) (2a)^3 dphi   (over 0..pi/2).
-// j starts 5 R_ij = 10 a upstream (E7). Usage: bench_capture_efficiency [n_phi=8] [bisections=8]
+// j starts 5 R_ij = 10 a upstream (E7) and every trial lasts the whole E20 duration
+// (n_rot of the configuration): a shortened trial (a quarter turn after the straight-line
+// arrival time, as in the first version) misses the slow captures at small phi, whose
+// partner arrives late, and biased r_c low there (1.867 a against 1.98 a at 5.6 degrees).
+// Usage: bench_capture_efficiency [n_phi=8] [bisections=8]
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -22,7 +26,7 @@ int main(int argc, char** argv) {
     auto captured = [&](double r, double phi) {
       const double x0 = r * std::cos(phi), y0 = r * std::sin(phi);
       auto sys = testing::monomer_pair(x0, y0, L, cfg.springs_enabled());
-      dem::simulate(sys, testing::pair_duration(y0, L, 0.25), cfg, dem::DemSettings::from_config(cfg));
+      dem::simulate(sys, testing::pair_duration(y0, L, cfg.dem.n_rot), cfg, dem::DemSettings::from_config(cfg));
       return !sys.bonds.empty();
     };
     double num = 0, den = 0;
