@@ -220,7 +220,9 @@ void apply_encounter(Population& pop, const Event& ev, const EncounterResult& re
 
   // The returned aggregates: keep ids of unchanged membership (a miss), new ids
   // otherwise; frozen geometry, translated so that the centre of mass is at 0.
+  // An aggregate that keeps its id keeps its lineage (the result file carries none).
   std::vector<Aggregate> out = res.aggregates;
+  bool kept_i = false, kept_j = false;
   for (auto& a : out) {
     if (a.id == -1) {
       a.id = pop.next_id++;
@@ -228,7 +230,16 @@ void apply_encounter(Population& pop, const Event& ev, const EncounterResult& re
       a.parent_b = ev.id_j;
       a.born_event = ev.event_index;
       a.clone_of = -1;
-    } else if (a.id != ev.id_i && a.id != ev.id_j) {
+    } else if (a.id == ev.id_i || a.id == ev.id_j) {
+      bool& kept = a.id == ev.id_i ? kept_i : kept_j;
+      if (kept) mismatch("encounter result returns id " + std::to_string(a.id) + " twice");
+      kept = true;
+      const Aggregate& in = pop.aggregates[static_cast<size_t>(a.id == ev.id_i ? slot_i : slot_j)];
+      a.parent_a = in.parent_a;
+      a.parent_b = in.parent_b;
+      a.born_event = in.born_event;
+      a.clone_of = in.clone_of;
+    } else {
       mismatch("encounter result returns id " + std::to_string(a.id) + ", which is not one of the pair");
     }
     translate(a, -centre_of_mass(a));

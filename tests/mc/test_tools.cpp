@@ -4,6 +4,9 @@
 // documented non-zero exit code, no output file left behind).
 #include <gtest/gtest.h>
 
+#include <array>
+#include <map>
+
 #include <filesystem>
 #include <fstream>
 
@@ -70,6 +73,37 @@ TEST(Tools, ChainIsDeterministicAndConservesParticles) {
     const std::string e = "e" + std::to_string(k) + ".json";
     EXPECT_TRUE(same_bytes(a.p(e), b.p(e))) << e;
   }
+}
+
+TEST(Tools, AggregatesThatKeepTheirIdKeepTheirLineage) {
+  // Issue 12: a missed encounter used to reset parent_a, parent_b, born_event and
+  // clone_of of both aggregates to -1 (population A, seed 5, N0 = 20, ballistic: event
+  // 12 misses). Every aggregate present before and after an event keeps its lineage,
+  // over doublings (clones) and misses.
+  nlohmann::json d = nlohmann::json::parse(kConfig);
+  d["population"] = "A";
+  d["seed"] = 5;
+  d["system"]["n0"] = 20;
+  const RunConfig c = parse_config(d, "test");
+  Population pop = mc::initial_population(c);
+  int misses = 0, checked = 0;
+  for (int k = 0; k < 200 && pop.aggregates.size() > 1; ++k) {
+    std::map<std::int64_t, std::array<std::int64_t, 4>> before;
+    for (const auto& a : pop.aggregates) before[a.id] = {a.parent_a, a.parent_b, a.born_event, a.clone_of};
+    const Event ev = mc::schedule_event(pop, c);
+    const EncounterResult r = dem::resolve_encounter(pop, ev, c, {});
+    misses += r.outcome == "miss" ? 1 : 0;
+    mc::apply_encounter(pop, ev, r, c);
+    for (const auto& a : pop.aggregates) {
+      const auto it = before.find(a.id);
+      if (it == before.end()) continue;
+      ++checked;
+      const std::array<std::int64_t, 4> now = {a.parent_a, a.parent_b, a.born_event, a.clone_of};
+      EXPECT_EQ(now, it->second) << "aggregate " << a.id << " after event " << k << " (" << r.outcome << ")";
+    }
+  }
+  EXPECT_GT(misses, 0) << "the chain must contain misses to test what it names";
+  EXPECT_GT(checked, 0);
 }
 
 TEST(Tools, LongBallisticRunConservesPrimaryParticles) {
