@@ -54,4 +54,25 @@ std::string read_text_file(const std::string& path) {
   return ss.str();
 }
 
+void require_distinct_paths(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs) {
+  namespace fs = std::filesystem;
+  auto usable = [](const std::string& p) { return !p.empty() && p != "-"; };
+  auto same = [](const std::string& a, const std::string& b) {
+    std::error_code e1, e2;
+    if (fs::weakly_canonical(fs::absolute(a), e1) == fs::weakly_canonical(fs::absolute(b), e2) && !e1 && !e2)
+      return true;
+    std::error_code e3;
+    return fs::exists(a, e3) && fs::exists(b, e3) && fs::equivalent(a, b, e3) && !e3;
+  };
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    if (!usable(outputs[i])) continue;
+    for (const auto& in : inputs)
+      if (usable(in) && same(outputs[i], in))
+        fail(ErrorKind::Usage, "output file " + outputs[i] + " is the input file " + in + " (it would be overwritten)");
+    for (size_t j = i + 1; j < outputs.size(); ++j)
+      if (usable(outputs[j]) && same(outputs[i], outputs[j]))
+        fail(ErrorKind::Usage, "output files " + outputs[i] + " and " + outputs[j] + " are the same file");
+  }
+}
+
 }  // namespace shearagg

@@ -4,6 +4,7 @@
 #pragma once
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace shearagg {
 
@@ -14,6 +15,11 @@ void write_atomically(const std::string& path, const std::function<void(const st
 
 // Convenience: atomically write a text file.
 void write_text_atomically(const std::string& path, const std::string& text);
+
+// Error(Usage) naming both paths if an output names the same file as an input or as
+// another output (after resolving ".", ".." and symbolic links; hard links to an
+// existing input count too). Empty paths and "-" (standard input/output) are skipped.
+void require_distinct_paths(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs);
 
 // Reads a whole text file; throws Error(Input) naming the file if it cannot.
 std::string read_text_file(const std::string& path);

@@ -148,6 +148,46 @@ class BadInput : public ::testing::Test {
   std::string dir;
 };
 
+TEST_F(BadInput, OutputThatIsAnInputIsRefusedAndTheInputKept) {
+  // Issue 12: an output path naming an input overwrote it. Every tool refuses it
+  // (exit 2, both paths named), also through another spelling of the same path, and
+  // the input is byte-identical afterwards.
+  const auto bytes = [&](const std::string& f) {
+    std::ifstream in(dir + "/" + f, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string s0 = bytes("s0.h5"), e0 = bytes("e0.json"), r0 = bytes("r0.h5");
+  struct Case {
+    const char* tool;
+    std::string args;
+  };
+  const Case cases[] = {
+      {"mc-schedule", "--config run.json --snapshot s0.h5 --out ./s0.h5"},
+      {"mc-schedule", "--config run.json --snapshot s0.h5 --out run.json"},
+      {"population-update", "--config run.json --snapshot s0.h5 --event e0.json --encounter r0.h5 --out r0.h5"},
+      {"population-update", "--config run.json --snapshot s0.h5 --event e0.json --encounter r0.h5 --out s1.h5 "
+                            "--history-csv e0.json"},
+      {"dem-encounter", "--config run.json --snapshot s0.h5 --event e0.json --out e0.json"},
+      {"dem-encounter", "--config run.json --snapshot s0.h5 --event e0.json --out r9.h5 --trajectory ../" +
+                            fs::path(dir).filename().string() + "/s0.h5"},
+      {"dem-encounter", "--config run.json --snapshot s0.h5 --event e0.json --out r9.h5 --trajectory r9.h5"},
+      {"stokes-probe", "run.json -o run.json"},
+      {"analyze-morphology", "s0.h5 --csv s0.h5"},
+      {"fit-fractal", "s0.h5 -o s0.h5"},
+  };
+  for (const auto& c : cases) {
+    const auto r = run_tool(c.tool, c.args, dir);
+    EXPECT_EQ(r.code, 2) << c.tool << " " << c.args << ": " << r.err;
+    EXPECT_TRUE(r.err.find("is the input file") != std::string::npos || r.err.find("are the same file") != std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.rfind(std::string(c.tool) + ": ", 0), 0u) << r.err;
+  }
+  EXPECT_EQ(bytes("s0.h5"), s0);
+  EXPECT_EQ(bytes("e0.json"), e0);
+  EXPECT_EQ(bytes("r0.h5"), r0);
+  EXPECT_FALSE(fs::exists(dir + "/r9.h5"));
+}
+
 TEST_F(BadInput, MissingFile) {
   expect_failure("mc-schedule", "--config run.json --snapshot nope.h5 --out e.json", 3, {"nope.h5", "no such file"},
                  "e.json");

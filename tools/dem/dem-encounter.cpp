@@ -3,6 +3,7 @@
 #include "dem/resolve.hpp"
 #include "dem/stokesian_dem.hpp"
 #include "population/snapshot_io.hpp"
+#include "core/atomic_file.hpp"
 #include "tool_main.hpp"
 
 int main(int argc, char** argv) {
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   return run_tool(app, "dem-encounter", argc, argv, [&] {
     opt.quiet = quiet;
     opt.failure_dump_path = out + ".failed.json";
+    require_distinct_paths({config, snapshot, event}, {out, opt.trajectory_path, opt.failure_dump_path});
     const RunConfig cfg = load_config(config);
     const Population pop = read_population(snapshot);
     if (single) {

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   app.add_option("input", input, "input JSON file ('-' = stdin)");
   app.add_option("-o,--output", output, "output JSON file ('-' = stdout)");
   return shearagg::run_tool(app, "stokes-probe", argc, argv, [&] {
+    shearagg::require_distinct_paths({input}, {output});
     std::string text;
     if (input == "-") {
       text.assign(std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>());

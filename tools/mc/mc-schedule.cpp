@@ -2,6 +2,7 @@
 #include "core/config.hpp"
 #include "mc/monte_carlo.hpp"
 #include "population/snapshot_io.hpp"
+#include "core/atomic_file.hpp"
 #include "tool_main.hpp"
 
 int main(int argc, char** argv) {
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
   app.add_option("--snapshot", snapshot, "population snapshot (HDF5)")->required();
   app.add_option("--out", out, "event file to write (JSON)")->required();
   return run_tool(app, "mc-schedule", argc, argv, [&] {
+    require_distinct_paths({config, snapshot}, {out});
     const RunConfig cfg = load_config(config);
     const Population pop = read_population(snapshot);
     if (pop.config_digest != cfg.digest)

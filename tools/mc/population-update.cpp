@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "next population snapshot to write (HDF5)")->required();
   app.add_option("--history-csv", csv, "also write the whole history table as CSV (SI units)");
   return run_tool(app, "population-update", argc, argv, [&] {
+    require_distinct_paths({config, snapshot, event, encounter}, {out, csv});
     const RunConfig cfg = load_config(config);
     Population pop;
     if (init) {

@@ -46,10 +46,7 @@ int main(int argc, char** argv) {
     if (csv.empty() && json_out.empty() && stats_out.empty())
       fail(ErrorKind::Usage, "nothing to do: give at least one of --csv, --json, --stats");
     {
-      std::set<std::string> outs;
-      for (const std::string* p : {&csv, &json_out, &stats_out})
-        if (!p->empty() && (!outs.insert(*p).second || *p == input))
-          fail(ErrorKind::Usage, "output file " + *p + " given twice or equal to the input");
+      require_distinct_paths({input}, {csv, json_out, stats_out});
     }
     if (!(bond_tol >= 0.0 && bond_tol < 1.0)) fail(ErrorKind::Usage, "--bond-tol must be in [0, 1)");
     if (!(max_overlap >= 0.0 && max_overlap < 1.0)) fail(ErrorKind::Usage, "--max-overlap must be in [0, 1)");

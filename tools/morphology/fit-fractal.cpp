@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   app.add_option("--confidence", conf, "confidence level of the intervals (default 0.95)");
 
   return run_tool(app, "fit-fractal", argc, argv, [&] {
+    require_distinct_paths(inputs, {out});
     if (min_size < 2) fail(ErrorKind::Usage, "--min-size must be >= 2 (a monomer has Rg = 0)");
     if (every < 0) fail(ErrorKind::Usage, "--every must be >= 0");
     if (nboot < 1 || nboot > 1000000) fail(ErrorKind::Usage, "--bootstrap must be in [1, 1e6]");
