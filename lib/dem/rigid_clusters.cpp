@@ -4,7 +4,6 @@
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
@@ -22,7 +21,6 @@ using VecX = Eigen::VectorXd;
 using MatX = Eigen::MatrixXd;
 using Quat = Eigen::Quaterniond;
 using Mat3 = Eigen::Matrix3d;
-using Clock = std::chrono::steady_clock;
 
 // Dormand & Prince (1980) 5(4), the coefficients of Hairer, Norsett & Wanner I, II.5.
 constexpr double kC[7] = {0, 1.0 / 5, 3.0 / 10, 4.0 / 5, 8.0 / 9, 1, 1};
@@ -68,7 +66,7 @@ class RigidEngine {
         s_(s),
         model_(contact::make_model(contact::params_from_config(cfg), cfg.units())),
         ff_(model_),
-        hydro_(hydro_params_for_dem(cfg)),
+        hydro_(dem_hydro_params(cfg)),
         traj_(traj),
         n_(sys.size()) {
     if (!model_.springs)
@@ -84,7 +82,7 @@ class RigidEngine {
     double h = 1e-2;
     frame(sys_.x);
     // The rigid description must hold from the start (a resumed or pre-loaded cluster).
-    if (!rhs(y_, k1_, true)) fail(ErrorKind::Numerical, "rigid clusters: particles of different clusters overlap at t = " + std::to_string(t_) + " (" + closest_cross() + ")");
+    if (!rhs(y_, k1_, true)) overlapping();
     k1_valid_ = true;
     monitor(positions());
     while (handover_.empty() && t_ < duration * (1 - 1e-14)) {
@@ -186,6 +184,10 @@ class RigidEngine {
     return cs;
   }
 
+  [[noreturn]] void overlapping() const {
+    fail(ErrorKind::Numerical, "rigid clusters: particles of different clusters overlap at t = " + std::to_string(t_) +
+                                   " (" + closest_cross() + ")");
+  }
   std::string closest_cross() const {
     const auto x = positions();
     double g = 1e300;
@@ -249,7 +251,7 @@ class RigidEngine {
     VecX k[7];
     if (!k1_valid_) {
       if (!rhs(y_, k1_, true))
-        fail(ErrorKind::Numerical, "rigid clusters: particles of different clusters overlap at t = " + std::to_string(t_) + " (" + closest_cross() + ")");
+        overlapping();
       k1_valid_ = true;
     }
     k[0] = k1_;
@@ -500,11 +502,6 @@ class RigidEngine {
 
   void frame(const std::vector<Vec3>& x) {
     if (traj_) traj_->frame(t_, rep_.steps, x, contacts_.size());
-  }
-
-  static hydro::HydroParams hydro_params_for_dem(const RunConfig& cfg) {
-    hydro::HydroParams p = dem_hydro_params(cfg);
-    return p;
   }
 
   // A spring within this fraction of its yield limit ends the rigid description: the
