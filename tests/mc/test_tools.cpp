@@ -188,6 +188,17 @@ TEST_F(BadInput, OutputThatIsAnInputIsRefusedAndTheInputKept) {
   EXPECT_FALSE(fs::exists(dir + "/r9.h5"));
 }
 
+TEST_F(BadInput, DemEncounterRefusesAStrideOrDurationItWouldReplace) {
+  // Issue 12: --stride <= 0 silently became 1, --duration nan silently meant E20,
+  // --duration inf ran forever. Each is a usage error naming the option; no output.
+  const std::string base = "--config run.json --snapshot s0.h5 --event e0.json --out r1.h5 --trajectory t1.xyz ";
+  for (const std::string bad : {"--stride 0", "--stride -3", "--duration nan", "--duration inf", "--duration -1",
+                                "--duration 0"}) {
+    expect_failure("dem-encounter", base + bad, 2, {bad.substr(0, bad.find(' '))}, "r1.h5");
+    EXPECT_FALSE(fs::exists(dir + "/t1.xyz")) << bad;
+  }
+}
+
 TEST_F(BadInput, MissingFile) {
   expect_failure("mc-schedule", "--config run.json --snapshot nope.h5 --out e.json", 3, {"nope.h5", "no such file"},
                  "e.json");

@@ -1,9 +1,11 @@
 // dem-encounter: resolve one Monte Carlo event (MODEL.md section 5).
+#include <cmath>
+
+#include "core/atomic_file.hpp"
 #include "core/config.hpp"
 #include "dem/resolve.hpp"
 #include "dem/stokesian_dem.hpp"
 #include "population/snapshot_io.hpp"
-#include "core/atomic_file.hpp"
 #include "tool_main.hpp"
 
 int main(int argc, char** argv) {
@@ -37,6 +39,12 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "no progress on stderr");
   return run_tool(app, "dem-encounter", argc, argv, [&] {
     opt.quiet = quiet;
+    // No silent leniency: a stride below 1 or a duration that is not a finite positive
+    // time would otherwise be replaced by a default or run forever.
+    if (opt.trajectory_stride < 1)
+      fail(ErrorKind::Usage, "--stride must be >= 1 (got " + std::to_string(opt.trajectory_stride) + ")");
+    if (app.count("--duration") && !(std::isfinite(opt.duration) && opt.duration > 0))
+      fail(ErrorKind::Usage, "--duration must be a finite positive time in units of 1/gammadot");
     opt.failure_dump_path = out + ".failed.json";
     require_distinct_paths({config, snapshot, event}, {out, opt.trajectory_path, opt.failure_dump_path});
     const RunConfig cfg = load_config(config);

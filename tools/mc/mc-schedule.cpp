@@ -1,8 +1,8 @@
 // mc-schedule: draw the next Monte Carlo event (MODEL.md E2-E7) from a snapshot.
+#include "core/atomic_file.hpp"
 #include "core/config.hpp"
 #include "mc/monte_carlo.hpp"
 #include "population/snapshot_io.hpp"
-#include "core/atomic_file.hpp"
 #include "tool_main.hpp"
 
 int main(int argc, char** argv) {

@@ -1,7 +1,6 @@
 // analyze-morphology: per-aggregate morphology (MODEL.md E1, E21-E26) and snapshot
 // statistics (E27, section 7 distributions) of a population snapshot, an encounter
 // result or a plain-text aggregate list. docs/morphology.md.
-#include <set>
 
 #include "../tool_main.hpp"
 #include "core/atomic_file.hpp"
