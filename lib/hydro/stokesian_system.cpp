@@ -201,16 +201,16 @@ void StokesianSystem::set_positions_grouped(const std::vector<Eigen::Vector3d>& 
   }
   if (rebuild) {
     const int n5 = 5 * N0, n6 = 6 * N0, n11 = 11 * N0;
-    G0fac_ = grand_mobility(x0, a, mu, true);
+    Eigen::MatrixXd fac = grand_mobility(x0, a, mu, true);
     auto g = [n5](int k, int l) { return l < 6 ? n5 + 6 * k + l : 5 * k + (l - 6); };
-    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(G0fac_);
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(fac);
     if (llt.info() != Eigen::Success)
       fail(ErrorKind::Numerical, "hydro: far-field grand mobility is not positive definite (overlapping particles?)");
     // The explicit inverse (per-particle layout): every call then needs one product
     // M_00^-1 M_01 (a matrix product, several times faster than triangular solves).
     Eigen::MatrixXd Ip = Eigen::MatrixXd::Identity(n11, n11);
-    G0fac_.triangularView<Eigen::Lower>().solveInPlace(Ip);
-    G0fac_.triangularView<Eigen::Lower>().transpose().solveInPlace(Ip);
+    fac.triangularView<Eigen::Lower>().solveInPlace(Ip);
+    fac.triangularView<Eigen::Lower>().transpose().solveInPlace(Ip);
     G0inv_.resize(n11, n11);
     std::vector<int> perm(static_cast<size_t>(n11));
     for (int k = 0; k < N0; ++k)

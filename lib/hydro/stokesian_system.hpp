@@ -150,7 +150,6 @@ class StokesianSystem {
   Eigen::VectorXd grouped_rfe(const Vec5& e_lab) const;
   std::vector<int> group_of_, g0_, g1_;  // g0_: the reused (larger) group
   std::vector<Eigen::Vector3d> x0_ref_;  // g0_ positions at its last rebuild
-  Eigen::MatrixXd G0fac_;                // Cholesky factor (lower) of g0's grand mobility, [S; FT] order
   Eigen::MatrixXd G0inv_;                // g0's M^-1 (11 N_0)^2, per-particle layout, reference frame
   Eigen::MatrixXd G0uu_;                 // FT block of g0's M^-1 (6 N_0)^2, reference frame
   Eigen::MatrixXd G0uu_lab_;             // the same turned by G0uu_lab_Q_
