@@ -6,6 +6,8 @@
 #include <cmath>
 #include <vector>
 
+#include "core/error.hpp"
+
 namespace shearagg::hydro {
 
 BlockScalars mobility_pair_scalars(double r, double a, double mu) {
@@ -161,6 +163,20 @@ Eigen::MatrixXd grand_mobility(const std::vector<Eigen::Vector3d>& y, double a, 
       const Block11 B = pair_block(mobility_pair_scalars(d, a, mu), r / d, false);
       place(i, j, B);
       place(j, i, B.transpose());
+    }
+  return M;
+}
+
+Eigen::MatrixXd cross_mobility(const std::vector<Eigen::Vector3d>& y0, const std::vector<Eigen::Vector3d>& y1,
+                               double a, double mu) {
+  const int n0 = static_cast<int>(y0.size()), n1 = static_cast<int>(y1.size());
+  Eigen::MatrixXd M(11 * n0, 11 * n1);
+  for (int k = 0; k < n0; ++k)
+    for (int l = 0; l < n1; ++l) {
+      const Eigen::Vector3d r = y1[l] - y0[k];
+      const double d = r.norm();
+      if (!(d > 0)) fail(ErrorKind::Numerical, "hydro: coincident particles");
+      M.block<11, 11>(11 * k, 11 * l) = pair_block(mobility_pair_scalars(d, a, mu), r / d, false);
     }
   return M;
 }

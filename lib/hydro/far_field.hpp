@@ -52,6 +52,12 @@ PairScalars extract_pair_scalars(const Eigen::Matrix<double, 22, 22>& R, double 
 Eigen::MatrixXd grand_mobility(const std::vector<Eigen::Vector3d>& y, double radius, double viscosity,
                                bool stresslets_first = false);
 
+// Far-field mobility blocks between two sets of spheres (11 n0 x 11 n1, per-particle
+// layout; block (k, l) with d from y0[k] to y1[l]): the off-diagonal block of the grand
+// mobility of the union.
+Eigen::MatrixXd cross_mobility(const std::vector<Eigen::Vector3d>& y0, const std::vector<Eigen::Vector3d>& y1,
+                               double radius, double viscosity);
+
 // Near-field blocks of one pair at centre offset r = x_b - x_a (E8, near field): the
 // tabulated lubrication scalars at s = 2 + max(h, lubrication_cutoff) (frozen below the
 // cut-off, MODEL.md section 3), times the C2 taper between lubrication_full_gap and

@@ -186,18 +186,11 @@ void RigidBodyHydro::evaluate(const std::vector<Vec3>& X, const std::vector<Mat3
   near_.clear();
   if (G > 1) {
     const double a = p_.radius, mu = p_.viscosity;
-    M0R_.setZero(11 * n0_, 11 * nr_);
-    for (int i = 0; i < n0_; ++i) {
-      const Vec3& yi = y_[groups_[0][i]];
-      for (int l = 0; l < nr_; ++l) {
-        const Vec3 r = y_[rest_[l]] - yi;
-        const double d = r.norm();
-        if (!(d > 0)) fail(ErrorKind::Numerical, "hydro: coincident particles in rigid bodies");
-        M0R_.block<11, 11>(11 * i, 11 * l) = pair_block(mobility_pair_scalars(d, a, mu), r / d, false);
-      }
-    }
+    std::vector<Vec3> y0;
+    for (int k : groups_[0]) y0.push_back(y_[k]);
     std::vector<Vec3> yr;
     for (int k : rest_) yr.push_back(y_[k]);
+    M0R_ = cross_mobility(y0, yr, a, mu);
     MatX S = grand_mobility(yr, a, mu);
     Z_.noalias() = Minv00_ * M0R_;
     S.noalias() -= M0R_.transpose() * Z_;

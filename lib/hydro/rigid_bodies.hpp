@@ -43,9 +43,6 @@ class RigidBodyHydro {
   void set_bodies(const std::vector<std::vector<int>>& groups, const std::vector<Eigen::Vector3d>& x);
 
   int bodies() const { return static_cast<int>(groups_.size()); }
-  const std::vector<std::vector<int>>& groups() const { return groups_; }
-  // Body-frame coordinates of particle k relative to its body's centroid.
-  const Eigen::Vector3d& body_coordinates(int k) const { return xi_[static_cast<size_t>(k)]; }
   // Centroid of body g at set_bodies.
   const Eigen::Vector3d& initial_centroid(int g) const { return c0_[static_cast<size_t>(g)]; }
   // Largest |r_k| over the particles of body g plus the radius (outer radius).

@@ -62,14 +62,13 @@ double max_pair_change(const std::vector<Eigen::Vector3d>& x0, const std::vector
   return worst;
 }
 // Kabsch: the proper rotation Q minimizing sum_k |Q (x0_k - c0) - (x1_k - c1)|^2.
+Eigen::Vector3d centroid(const std::vector<Eigen::Vector3d>& x) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : x) c += p;
+  return c / static_cast<double>(x.size());
+}
 Eigen::Matrix3d best_rotation(const std::vector<Eigen::Vector3d>& x0, const std::vector<Eigen::Vector3d>& x1) {
-  Eigen::Vector3d c0 = Eigen::Vector3d::Zero(), c1 = Eigen::Vector3d::Zero();
-  for (size_t k = 0; k < x1.size(); ++k) {
-    c0 += x0[k];
-    c1 += x1[k];
-  }
-  c0 /= static_cast<double>(x1.size());
-  c1 /= static_cast<double>(x1.size());
+  const Eigen::Vector3d c0 = centroid(x0), c1 = centroid(x1);
   Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
   for (size_t k = 0; k < x1.size(); ++k) H += (x0[k] - c0) * (x1[k] - c1).transpose();
   if (!(H.norm() > 0)) return Eigen::Matrix3d::Identity();
@@ -83,16 +82,16 @@ Eigen::Matrix3d best_rotation(const std::vector<Eigen::Vector3d>& x0, const std:
 // Keep (the rotation in use still within the allowance), turn to the best-fit rotation
 // (within the allowance), or rebuild. Either way the far field in use differs from the
 // exact one by at most refresh_fraction in every pair vector.
-StokesianSystem::FarFieldAction StokesianSystem::far_field_action(const std::vector<Eigen::Vector3d>& x,
-                                                                   Eigen::Matrix3d* Q) {
-  *Q = Q_;
-  if (!far_valid_ || static_cast<int>(x.size()) != n_ || x_ref_.size() != x.size()) return FarFieldAction::Rebuild;
-  if (p_.refresh_fraction <= 0) return FarFieldAction::Rebuild;
-  const double keep = max_pair_change(x_ref_, x, Q_);
+StokesianSystem::FarFieldAction StokesianSystem::reuse_action(const std::vector<Eigen::Vector3d>& ref,
+                                                               const std::vector<Eigen::Vector3d>& x, bool valid,
+                                                               const Eigen::Matrix3d& Q_in_use, Eigen::Matrix3d* Q) {
+  *Q = Q_in_use;
+  if (!valid || ref.size() != x.size() || p_.refresh_fraction <= 0) return FarFieldAction::Rebuild;
+  const double keep = max_pair_change(ref, x, Q_in_use);
   stats_.last_max_change = keep;
   if (keep <= p_.refresh_fraction) return FarFieldAction::Keep;
-  *Q = best_rotation(x_ref_, x);
-  const double turned = max_pair_change(x_ref_, x, *Q);
+  *Q = best_rotation(ref, x);
+  const double turned = max_pair_change(ref, x, *Q);
   stats_.last_max_change = turned;
   return turned <= p_.refresh_fraction ? FarFieldAction::Rotate : FarFieldAction::Rebuild;
 }
@@ -149,7 +148,7 @@ void StokesianSystem::set_positions(const std::vector<Eigen::Vector3d>& x) {
     return;
   }
   Eigen::Matrix3d Q;
-  const FarFieldAction act = far_field_action(x, &Q);
+  const FarFieldAction act = reuse_action(x_ref_, x, far_valid_ && static_cast<int>(x.size()) == n_, Q_, &Q);
   n_ = static_cast<int>(x.size());
   x_ = x;
   if (act == FarFieldAction::Rebuild) {
@@ -163,14 +162,6 @@ void StokesianSystem::set_positions(const std::vector<Eigen::Vector3d>& x) {
   assemble_R_FU();
 }
 
-namespace {
-Eigen::Vector3d centroid(const std::vector<Eigen::Vector3d>& x) {
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (const auto& p : x) c += p;
-  return c / static_cast<double>(x.size());
-}
-}  // namespace
-
 // Two groups: the far field of g0 (reference frame, turned by G0Q_) and the exact
 // coupling to g1 by the Schur complement (set_groups). All blocks are computed in the
 // reference frame of g0, y = Q^T (x - c) + c_ref, and R_FU^inf is turned to the lab.
@@ -182,22 +173,13 @@ void StokesianSystem::set_positions_grouped(const std::vector<Eigen::Vector3d>& 
   std::vector<Eigen::Vector3d> x0(static_cast<size_t>(N0)), x1(static_cast<size_t>(N1));
   for (int k = 0; k < N0; ++k) x0[k] = x[g0_[k]];
   for (int l = 0; l < N1; ++l) x1[l] = x[g1_[l]];
-  // Reuse rule for g0 alone (as far_field_action for the whole set).
-  bool rebuild = !g0_valid_ || !(p_.refresh_fraction > 0);
-  if (!rebuild) {
-    double keep = max_pair_change(x0_ref_, x0, G0Q_);
-    stats_.last_max_change = keep;
-    if (keep > p_.refresh_fraction) {
-      const Eigen::Matrix3d Q = best_rotation(x0_ref_, x0);
-      keep = max_pair_change(x0_ref_, x0, Q);
-      stats_.last_max_change = keep;
-      if (keep <= p_.refresh_fraction) {
-        G0Q_ = Q;
-        ++stats_.far_field_rotations;
-      } else {
-        rebuild = true;
-      }
-    }
+  // The reuse rule for g0 alone.
+  Eigen::Matrix3d Q;
+  const FarFieldAction act = reuse_action(x0_ref_, x0, g0_valid_, G0Q_, &Q);
+  const bool rebuild = act == FarFieldAction::Rebuild;
+  if (act == FarFieldAction::Rotate) {
+    G0Q_ = Q;
+    ++stats_.far_field_rotations;
   }
   if (rebuild) {
     const int n5 = 5 * N0, n6 = 6 * N0, n11 = 11 * N0;
@@ -239,13 +221,7 @@ void StokesianSystem::set_positions_grouped(const std::vector<Eigen::Vector3d>& 
   for (int k = 0; k < N0; ++k) y0[k] = body(x0[k]);
   for (int l = 0; l < N1; ++l) y1[l] = body(x1[l]);
   // Exact coupling: M_01 (per-particle layout), M_11, Z = M_00^-1 M_01, S.
-  Eigen::MatrixXd M01(11 * N0, 11 * N1);
-  for (int k = 0; k < N0; ++k)
-    for (int l = 0; l < N1; ++l) {
-      const Eigen::Vector3d r = y1[l] - y0[k];
-      const double d = r.norm();
-      M01.block<11, 11>(11 * k, 11 * l) = pair_block(mobility_pair_scalars(d, a, mu), r / d, false);
-    }
+  const Eigen::MatrixXd M01 = cross_mobility(y0, y1, a, mu);
   Eigen::MatrixXd S = grand_mobility(y1, a, mu);
   GZ_.noalias() = G0inv_ * M01;
   S.noalias() -= M01.transpose() * GZ_;

@@ -133,7 +133,10 @@ class StokesianSystem {
   };
   void validate(const std::vector<Eigen::Vector3d>& x) const;
   enum class FarFieldAction { Keep, Rotate, Rebuild };
-  FarFieldAction far_field_action(const std::vector<Eigen::Vector3d>& x, Eigen::Matrix3d* Q);
+  // Keep (the rotation in use still within refresh_fraction), Rotate (to the best fit,
+  // *Q) or Rebuild, for the far field of the reference positions `ref` (valid: built).
+  FarFieldAction reuse_action(const std::vector<Eigen::Vector3d>& ref, const std::vector<Eigen::Vector3d>& x,
+                              bool valid, const Eigen::Matrix3d& Q_in_use, Eigen::Matrix3d* Q);
   void rotate_far_field(const Eigen::Matrix3d& Q);
   void build_far_field();
   void build_lubrication();
