@@ -271,7 +271,7 @@ StepReport ForceField::update_contacts(const std::vector<Vec3>& x, ContactSet& c
   kept.reserve(cp.size());
   for (const ContactPair& c : cp) {
     const double h = (x[c.b] - x[c.a]).norm() - 2.0;
-    if (h > m_.h_po)
+    if (h > switch_gap(true))
       rep.broken.emplace_back(c.a, c.b);
     else
       kept.push_back(c);
@@ -288,7 +288,7 @@ StepReport ForceField::update_contacts(const std::vector<Vec3>& x, ContactSet& c
       }
       // A pair that just broke in this call cannot re-form: it has h > h_po > 0.
       const Vec3 d = x[j] - x[i];
-      if (d.squaredNorm() <= 4.0) {
+      if (d.squaredNorm() <= (2.0 + switch_gap(false)) * (2.0 + switch_gap(false))) {
         ContactPair c;
         c.a = i;
         c.b = j;
@@ -319,47 +319,6 @@ StepReport ForceField::advance(const std::vector<Vec3>& x_old, const std::vector
   StepReport rep = update_contacts(x_new, contacts);
   apply_yield(x_new, contacts, rep);
   return rep;
-}
-
-double ForceField::time_to_switch(double h, double dhdt, bool in_contact) const {
-  const double inf = std::numeric_limits<double>::infinity();
-  const double margin = switch_margin(h, in_contact);
-  if (margin <= 0.0) return 0.0;
-  if (in_contact) return dhdt > 0.0 ? margin / dhdt : inf;
-  return dhdt < 0.0 ? margin / -dhdt : inf;
-}
-
-std::vector<PairStatus> ForceField::pair_status(const std::vector<Vec3>& x, const ContactSet& contacts,
-                                                double max_gap) const {
-  const int n = static_cast<int>(x.size());
-  check_indices(contacts, n);
-  std::vector<PairStatus> out;
-  const auto& cp = contacts.pairs();
-  std::size_t k = 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) {
-      const bool in_contact = k < cp.size() && cp[k].a == i && cp[k].b == j;
-      if (in_contact) ++k;
-      const double h = (x[j] - x[i]).norm() - 2.0;
-      if (!in_contact && !(h < max_gap)) continue;
-      out.push_back({i, j, h, in_contact, switch_gap(in_contact), switch_margin(h, in_contact)});
-    }
-  return out;
-}
-
-double ForceField::min_switch_margin(const std::vector<Vec3>& x, const ContactSet& contacts) const {
-  const int n = static_cast<int>(x.size());
-  check_indices(contacts, n);
-  double best = std::numeric_limits<double>::infinity();
-  const auto& cp = contacts.pairs();
-  std::size_t k = 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) {
-      const bool in_contact = k < cp.size() && cp[k].a == i && cp[k].b == j;
-      if (in_contact) ++k;
-      best = std::min(best, switch_margin((x[j] - x[i]).norm() - 2.0, in_contact));
-    }
-  return best;
 }
 
 }  // namespace shearagg::contact

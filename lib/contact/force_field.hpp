@@ -14,7 +14,7 @@
 //   1. evaluate(x, contacts, f, &J)          forces/torques (and J for an implicit step)
 //   2. solve for U, Omega; x_new = x + U dt; theta = Omega dt
 //   3. advance(x, x_new, theta, contacts)    rods + torsion, hysteresis switches, yield
-//   switch_margin()/pair_status()/time_to_switch() locate contact formation and rupture.
+//   switch_gap() states where contacts form and break (the DEM's event location uses it).
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -95,15 +95,6 @@ struct StepReport {
   int yielded_torsion = 0;                  // torsional springs that yielded
 };
 
-// Per-pair state for event location.
-struct PairStatus {
-  int a = 0, b = 0;
-  double gap = 0.0;         // h = |x_b - x_a| - 2 (units of a)
-  bool in_contact = false;
-  double switch_gap = 0.0;  // 0 (not in contact: forms when h <= 0) or h_po (in contact: breaks when h > h_po)
-  double margin = 0.0;      // switch_margin(gap, in_contact): > 0 while the state holds
-};
-
 class ForceField {
  public:
   explicit ForceField(const ContactModel& m) : m_(m) {}
@@ -134,18 +125,11 @@ class ForceField {
   StepReport update_contacts(const std::vector<Vec3>& x, ContactSet& contacts) const;
   void apply_yield(const std::vector<Vec3>& x, ContactSet& contacts, StepReport& report) const;
 
-  // Event location. switch_gap: 0 for a pair not in contact, h_po for a pair in contact.
+  // The contact switch (MODEL.md 4.2), the one statement of the rule: a pair not in contact
+  // enters contact at h <= switch_gap(false) = 0, a pair in contact leaves it at
+  // h > switch_gap(true) = h_po. update_contacts() applies it; the DEM's event location
+  // (lib/dem/event_location.hpp) stops steps at it.
   double switch_gap(bool in_contact) const { return in_contact ? m_.h_po : 0.0; }
-  // > 0 while the state holds; the switch happens when it becomes <= 0 (formation at h <= 0)
-  // or < 0 (rupture at h > h_po).
-  double switch_margin(double h, bool in_contact) const { return in_contact ? m_.h_po - h : h; }
-  // Time until the switch if the gap moves at rate dh/dt (linear), +infinity if it moves away.
-  double time_to_switch(double h, double dhdt, bool in_contact) const;
-  // Every contact pair and every other pair with gap < max_gap.
-  std::vector<PairStatus> pair_status(const std::vector<Vec3>& x, const ContactSet& contacts,
-                                      double max_gap) const;
-  // Smallest switch margin over all pairs (+infinity for fewer than 2 particles).
-  double min_switch_margin(const std::vector<Vec3>& x, const ContactSet& contacts) const;
 
  private:
   ContactModel m_;

@@ -6,17 +6,11 @@
 // R from lib/hydro (far-field grand mobility inverted + lubrication), F_c (forces and
 // torques) from lib/contact (vdW, JKR with hysteresis, population-B springs).
 //
-// Two integrators (docs/dem.md):
-//  - "explicit-paper": explicit Euler, dt = min(dt_b, dt_opt) with dt_opt of E19, exactly
-//    as published: the yardstick (of order 1e8 steps per encounter).
-//  - "implicit" (default): the two-stage Rosenbrock (W-)method ROS2 (Verwer, Spee, Blom &
-//    Hundsdorfer 1999, gamma = 1 + 1/sqrt 2, L-stable, second order for any Jacobian
-//    approximation) with the stage matrix A = R - gamma h sym(J_c), J_c the analytic
-//    Jacobian of the colloidal forces (normal stiffness only for pairs in contact); the
-//    hydrodynamics is re-evaluated at the stage point. Embedded first-order error
-//    estimate with step-size control, and event location: a step that would carry a pair
-//    more than event_tol past a contact switch (h = 0 on approach, h = h_po on
-//    separation) is shortened.
+// The integrators, each its own class (flexible.hpp): "explicit-paper" (E19, the
+// published yardstick, explicit_paper.hpp) and "implicit" (default, the Rosenbrock
+// W-method ROS2, implicit_ros2.hpp); event location in event_location.hpp, the failure
+// dump in failure_dump.hpp, trajectories in trajectory.hpp. This header is the entry
+// point: settings, report, E20 duration, simulate().
 // Internal units (core/units.hpp); gammadot = 1.
 #pragma once
 #include <array>

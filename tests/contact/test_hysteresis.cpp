@@ -104,37 +104,30 @@ TEST(ContactHysteresis, PopulationBCreatesAndDeletesSprings) {
   EXPECT_TRUE(p.c.empty());  // bond and springs deleted with the contact
 }
 
-TEST(ContactHysteresis, EventLocationHelpers) {
+TEST(ContactHysteresis, UpdateContactsAppliesTheSwitchRule) {
+  // switch_gap is the rule's one statement (formation at h <= 0, rupture at h > h_po);
+  // update_contacts must switch exactly there: just inside and just outside each gap.
   const ContactModel m = reference_model();
   const ForceField ff(m);
   EXPECT_EQ(ff.switch_gap(false), 0.0);
   EXPECT_EQ(ff.switch_gap(true), m.h_po);
-  EXPECT_EQ(ff.switch_margin(0.3, false), 0.3);
-  EXPECT_NEAR(ff.switch_margin(0.0, true), m.h_po, 0.0);
-  EXPECT_DOUBLE_EQ(ff.time_to_switch(0.3, -0.1, false), 3.0);
-  EXPECT_TRUE(std::isinf(ff.time_to_switch(0.3, 0.1, false)));
-  EXPECT_DOUBLE_EQ(ff.time_to_switch(0.0, 2.0 * m.h_po, true), 0.5);
-  EXPECT_TRUE(std::isinf(ff.time_to_switch(0.0, -1.0, true)));
-  // pair_status on three particles: 0-1 in contact, 1-2 at gap 0.05, 0-2 far.
-  std::vector<Vec3> x = {Vec3::Zero(), Vec3(2.0 - 1e-4, 0, 0), Vec3(2.0 - 1e-4 + 2.05, 0, 0)};
-  ContactSet c;
-  ContactPair cp;
-  cp.a = 0;
-  cp.b = 1;
-  c.insert(cp);
-  const auto st = ff.pair_status(x, c, 0.1);
-  ASSERT_EQ(st.size(), 2u);
-  EXPECT_TRUE(st[0].in_contact);
-  EXPECT_NEAR(st[0].gap, -1e-4, 1e-14);
-  EXPECT_NEAR(st[0].margin, m.h_po + 1e-4, 1e-14);
-  EXPECT_FALSE(st[1].in_contact);
-  EXPECT_EQ(st[1].a, 1);
-  EXPECT_EQ(st[1].b, 2);
-  EXPECT_NEAR(st[1].margin, 0.05, 1e-13);
-  // The smallest margin is the contact pair's (h_po + 1e-4 < 0.05).
-  EXPECT_NEAR(ff.min_switch_margin(x, c), m.h_po + 1e-4, 1e-14);
-  c.clear();  // without the contact, 0-1 at gap -1e-4 would form: margin -1e-4
-  EXPECT_NEAR(ff.min_switch_margin(x, c), -1e-4, 1e-14);
+  const double eps = 1e-12;  // far above the rounding of |x_b - x_a| - 2 (~4e-16)
+  auto state_after = [&](double gap, bool in_contact) {
+    std::vector<Vec3> x = {Vec3::Zero(), Vec3(2.0 + gap, 0, 0)};
+    ContactSet c;
+    if (in_contact) {
+      ContactPair cp;
+      cp.a = 0;
+      cp.b = 1;
+      c.insert(cp);
+    }
+    ff.update_contacts(x, c);
+    return !c.empty();
+  };
+  EXPECT_TRUE(state_after(ff.switch_gap(false) - eps, false));
+  EXPECT_FALSE(state_after(ff.switch_gap(false) + eps, false));
+  EXPECT_TRUE(state_after(ff.switch_gap(true) - eps, true));
+  EXPECT_FALSE(state_after(ff.switch_gap(true) + eps, true));
 }
 
 TEST(ContactHysteresis, VdwActsBetweenAllNonContactPairs) {

@@ -9,3 +9,4 @@ shearagg_add_test(test_dem_golden SOURCES test_dem_golden.cpp DEPS shearagg_dem 
 shearagg_add_bench(dem_reference SOURCES dem_reference.cpp DEPS shearagg_dem)
 shearagg_add_bench(bench_dem_population SOURCES bench_dem_population.cpp DEPS shearagg_dem)
 shearagg_add_test(test_dem_rigid SOURCES test_dem_rigid.cpp DEPS shearagg_dem LABELS "dem")
+shearagg_add_test(test_event_location SOURCES test_event_location.cpp DEPS shearagg_dem LABELS "dem")

@@ -1,0 +1,80 @@
+// The flexible (particle-resolved) encounter engine of MODEL.md section 5 (E16-E20):
+// the state every flexible integrator advances, the integrator interface, and the loop
+// that drives one over an encounter. Each integrator is its own class:
+//   explicit_paper.hpp  "explicit-paper", explicit Euler with the E19 step (the yardstick
+//                       of the published method);
+//   implicit_ros2.hpp   "implicit" (default), the Rosenbrock W-method ROS2.
+// The rigid-cluster integrator (rigid_clusters.hpp) hands over to these.
+// Internal units (core/units.hpp); gammadot = 1.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "contact/force_field.hpp"
+#include "contact/params.hpp"
+#include "dem/stokesian_dem.hpp"
+#include "dem/trajectory.hpp"
+#include "hydro/stokesian_system.hpp"
+
+namespace shearagg::dem {
+
+// Positions, contact graph (with spring states), hydrodynamics and counters of one
+// encounter. An integrator proposes moves; accept() is the only way the state advances.
+struct FlexibleState {
+  FlexibleState(EncounterSystem& sys, const RunConfig& cfg, const DemSettings& s, TrajectoryWriter* traj,
+                double t0);
+
+  // Commits a move: positions x -> xn, rods turned by theta (population B), the contact
+  // state updated (E12 hysteresis, spring yield), time advanced by dt; a runaway overlap
+  // (gap below DemSettings::min_gap) or a non-finite position is a numerical failure.
+  void accept(const std::vector<Vec3>& xn, const std::vector<Vec3>& theta, double dt);
+  void write_frame();
+  // Writes the failure dump (if requested), discards the trajectory, throws Error(Numerical).
+  [[noreturn]] void numerical(const std::string& what);
+  // Hands the final positions and contact graph back to the system; fills the report.
+  void finish(double wall_seconds);
+
+  EncounterSystem& sys;
+  const RunConfig& cfg;
+  DemSettings s;
+  contact::ContactModel model;
+  contact::ForceField ff;
+  hydro::StokesianSystem hs;
+  int n;
+  std::vector<Vec3> x;
+  contact::ContactSet contacts;
+  double t = 0;
+  double event_tol = 0;  // overshoot allowed past a contact switch (units of a)
+  bool failed = false;
+  DemReport rep;
+  TrajectoryWriter* traj = nullptr;
+};
+
+class FlexibleIntegrator {
+ public:
+  explicit FlexibleIntegrator(FlexibleState& st) : st_(st) {}
+  virtual ~FlexibleIntegrator() = default;
+  FlexibleIntegrator(const FlexibleIntegrator&) = delete;
+  FlexibleIntegrator& operator=(const FlexibleIntegrator&) = delete;
+
+  virtual double first_step() const = 0;
+  // One attempted step of size h, not past t_end (accepted through FlexibleState::accept,
+  // or rejected); returns the step size to try next.
+  virtual double attempt(double h, double t_end) = 0;
+
+ protected:
+  FlexibleState& st_;
+};
+
+// "implicit" or "explicit-paper" (Error(Usage) otherwise).
+std::unique_ptr<FlexibleIntegrator> make_flexible_integrator(const std::string& name, FlexibleState& st);
+
+// Advances st to t = duration with the integrator; the report of the run.
+DemReport run_flexible(FlexibleState& st, FlexibleIntegrator& integrator, double duration);
+
+// Undisturbed flow u = gammadot y e_z, omega = gammadot/2 e_x (MODEL.md section 1),
+// gammadot = 1, as a generalized velocity (6N).
+Eigen::VectorXd undisturbed_velocity(const std::vector<Vec3>& x);
+
+}  // namespace shearagg::dem

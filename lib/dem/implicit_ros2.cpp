@@ -1,0 +1,224 @@
+#include "dem/implicit_ros2.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "dem/event_location.hpp"
+
+namespace shearagg::dem {
+
+namespace {
+
+using VecX = Eigen::VectorXd;
+using MatX = Eigen::MatrixXd;
+
+constexpr double kGammaRos2 = 1.0 + 0.70710678118654752440;  // ROS2: gamma = 1 + 1/sqrt(2)
+
+// Factorization of the symmetric stage matrix: Cholesky when positive definite (half
+// the cost of LU), partial-pivoting LU otherwise.
+class StageSolver {
+ public:
+  explicit StageSolver(const MatX& A) : llt_(A) {
+    if (llt_.info() != Eigen::Success) {
+      lu_.compute(A);
+      use_lu_ = true;
+    }
+  }
+  VecX solve(const VecX& b) const { return use_lu_ ? VecX(lu_.solve(b)) : VecX(llt_.solve(b)); }
+
+ private:
+  Eigen::LLT<MatX> llt_;
+  Eigen::PartialPivLU<MatX> lu_;
+  bool use_lu_ = false;
+};
+
+}  // namespace
+
+double ImplicitRos2::attempt(double h, double t_end) {
+  // The collapse check applies to the controller's step, not to the clip at the end.
+  if (h < st_.s.dt_min) st_.numerical("time step collapsed to " + std::to_string(h) + " (1/gammadot)");
+  return step(std::min(h, t_end - st_.t));
+}
+
+// One attempted step of size h; returns the next step size to try.
+double ImplicitRos2::step(double h) {
+  if (!hydro_current_) {
+    st_.hs.set_positions(st_.x);
+    R_ = st_.hs.R_FU();
+    rfe_ = st_.hs.R_FE_E(1.0);
+    st_.ff.evaluate(st_.x, st_.contacts, f_, &jac_);
+    normal_stiffness_only(jac_);
+    b0_ = R_ * undisturbed_velocity(st_.x) + f_ + rfe_;
+    hydro_current_ = true;
+  }
+  // Stage matrix A = R - gamma h sym(J_c): the W-method's Jacobian approximation is
+  // R^-1 sym(J_c). Left out, measured to change neither accuracy nor step counts
+  // (docs/dem.md): the shear advection G = dV_inf/dX (nilpotent, rate gammadot: not
+  // stiff) and the antisymmetric part of the population-B spring blocks (E13-E14 are a
+  // gradient up to O(|xi|/2a)). A is then symmetric, and positive definite unless an
+  // attractive vdW pair is stiffer than its resistance over gamma h: Cholesky, with LU
+  // as the fallback.
+  MatX A = R_;
+  const double gh = kGammaRos2 * h;
+  jac_.add_to(A, -gh);
+  A = (0.5 * (A + A.transpose())).eval();
+  const StageSolver stage(A);
+  const VecX k1 = stage.solve(b0_);
+  if (!k1.allFinite()) st_.numerical("non-finite stage 1 of the implicit step");
+  // Stage point y_n + h k1 (rods turned with it); guard the vdW singularity there.
+  std::vector<Vec3> xs(st_.x), ths(static_cast<size_t>(st_.n));
+  for (int b = 0; b < st_.n; ++b) {
+    xs[b] += h * k1.segment<3>(6 * b);
+    ths[b] = h * k1.segment<3>(6 * b + 3);
+  }
+  double frac = crossing_fraction(st_.ff, st_.contacts, st_.x, xs, 0.5 * st_.model.z0);
+  if (frac < 1) return reject(h * std::max(0.02, 0.9 * frac), RejectCause::StageOverlap);
+  contact::ContactSet cs = st_.contacts;
+  if (st_.model.springs) st_.ff.advance_springs(st_.x, xs, ths, cs);
+  VecX fs;
+  st_.ff.evaluate(xs, cs, fs);
+  linearize_contacts(xs, fs);
+  // Stage 2 needs f(y_n + h k1) = V(y*): the hydrodynamics is re-evaluated at the
+  // stage point (the lubrication of a rotating contact must turn with the pair; a
+  // resistance frozen at y_n would resist the rotation in the old normal direction).
+  st_.hs.set_positions(xs);
+  const VecX fstar = st_.hs.solve_free(fs, 1.0).U_Omega;
+  const VecX b1 = R_ * (fstar - 2.0 * k1);
+  const VecX k2 = stage.solve(b1);
+  if (!k2.allFinite()) st_.numerical("non-finite stage 2 of the implicit step");
+  const VecX step = h * (1.5 * k1 + 0.5 * k2);
+  // Embedded first-order estimate y_high - (y_n + h k1), filtered through the stage
+  // matrix (Shampine's filter: err <- (I - gamma h J)^-1 err, i.e. A^-1 R err here) so
+  // that stiff components in quasi-equilibrium (JKR normal mode, springs) do not
+  // dictate the step.
+  const VecX err_raw = 0.5 * h * (k1 + k2);
+  const VecX err = stage.solve(R_ * err_raw);
+  std::vector<Vec3> xn(st_.x), theta(static_cast<size_t>(st_.n));
+  for (int b = 0; b < st_.n; ++b) {
+    xn[b] += step.segment<3>(6 * b);
+    theta[b] = step.segment<3>(6 * b + 3);
+  }
+  remove_bond_chords(xn);
+  // Event location: no pair may pass a switch gap by more than event_tol.
+  frac = crossing_fraction(st_.ff, st_.contacts, st_.x, xn, st_.event_tol);
+  if (frac < 1) return reject(h * std::max(0.02, 0.98 * frac), RejectCause::ContactEvent);
+  // Approach resolution: a pair not in contact closes at most approach_fraction of
+  // its gap per step (plus event_tol), so vdW capture near contact is resolved.
+  frac = approach_fraction(st_.contacts, st_.x, xn, st_.s.approach_fraction, st_.event_tol);
+  if (frac < 1) return reject(h * std::max(0.05, 0.95 * frac), RejectCause::Gap);
+  int which = 0;
+  const double e = error_norm(err, err_raw, &which);
+  if (!(e <= 1.0))
+    return reject(h * std::max(0.2, 0.9 / std::sqrt(std::max(e, 1e-300))), static_cast<RejectCause>(which));
+  ++st_.rep.limited_by[static_cast<size_t>(which)];
+  st_.accept(xn, theta, h);
+  hydro_current_ = false;
+  // No growth right after a rejection (Hairer, Norsett & Wanner I, II.4). A PI
+  // controller (Gustafsson) was measured: fewer rejections but as many attempts.
+  const double grow_max = after_reject_ ? 1.0 : 4.0;
+  after_reject_ = false;
+  const double grow = e > 0 ? 0.9 / std::sqrt(e) : 4.0;
+  return std::min(st_.s.dt_max, h * std::min(grow_max, std::max(0.2, grow)));
+}
+
+// The JKR normal force of pairs in contact is the stiff part of the problem
+// (relaxation ~1e-7 s). At the stage point its magnitude is replaced by its
+// linearization about y_n in the normal displacement, F(h_n) + dF/dh n_n.(dx_b - dx_a),
+// and it acts along the stage point's own normal n*: the straight stage move lengthens
+// a rotating bond by its chord, O((Omega h)^2 r), and the nonlinear force would turn
+// that geometric error into a large force pulse on the stiff mode (and, through the
+// hydrodynamic coupling, on the slow ones). The direction must turn with the pair: a
+// loaded contact whose force kept the direction n_n would push its particles sideways
+// by F (n* - n_n) = O(F Omega h), a first-order error in f at the stage point
+// (measured: 2.3-2.9x more steps for 8-30x larger errors, docs/dem.md). The next step evaluates
+// the full nonlinear force again, so the bond length is restored.
+void ImplicitRos2::linearize_contacts(const std::vector<Vec3>& xs, VecX& fs) const {
+  for (const auto& c : st_.contacts.pairs()) {
+    const Vec3 ds = xs[c.b] - xs[c.a];
+    const double rs = ds.norm();
+    const Vec3 ns = ds / rs;
+    const double fnl = st_.ff.central_force(rs - 2.0, true).force;
+    const Vec3 d0 = st_.x[c.b] - st_.x[c.a];
+    const double r0 = d0.norm();
+    const Vec3 n0 = d0 / r0;
+    const auto f0 = st_.ff.central_force(r0 - 2.0, true);
+    const Vec3 dd = (xs[c.b] - st_.x[c.b]) - (xs[c.a] - st_.x[c.a]);
+    // On b; positive force = repulsion along n_ab. Normal stiffness as in normal_stiffness_only.
+    const Vec3 flin = (f0.force + f0.slope * n0.dot(dd)) * ns;
+    const Vec3 corr = flin - fnl * ns;
+    fs.segment<3>(6 * c.b) += corr;
+    fs.segment<3>(6 * c.a) -= corr;
+  }
+}
+
+// The W-method may use any approximation of the Jacobian. For pairs in JKR contact
+// only the normal stiffness dF/dh n n^T is kept: the geometric term (F/r)(I - n n^T)
+// rotates the force with the pair, but F there is the residual load of the stiff
+// normal mode, which changes from step to step (chord error); kept in the stage
+// matrix it damps the slow rotation of bonded pairs spuriously and ruins the error
+// estimate (measured: 300x more steps for a tumbling doublet next to a monomer).
+void ImplicitRos2::normal_stiffness_only(contact::Jacobian& J) const {
+  for (auto& blk : J.central) {
+    if (!st_.contacts.contains(blk.a, blk.b)) continue;
+    const Vec3 d = st_.x[blk.b] - st_.x[blk.a];
+    const double r = d.norm();
+    const Vec3 n = d / r;
+    blk.k = st_.ff.central_force(r - 2.0, true).slope * n * n.transpose();
+  }
+}
+
+// A straight (Cartesian) step of a bonded pair that turns by an angle alpha
+// lengthens it by its chord, r alpha^2 / 2, which the linearized stiff normal mode
+// does not see; against the JKR stiffness (~1e9 force/a) that is a load of hundreds
+// of force units after every step, relaxed by the next one, and it drives the error
+// estimate. The chord is removed along the new normal (half on each particle): the
+// normal gap then follows the linearized normal motion, n_old . (dx_b - dx_a), which
+// is what the implicit stage solved for. O(h^2), geometric, no physics changed.
+void ImplicitRos2::remove_bond_chords(std::vector<Vec3>& xn) const {
+  for (const auto& c : st_.contacts.pairs()) {
+    const Vec3 r0 = st_.x[c.b] - st_.x[c.a];
+    const Vec3 n0 = r0.normalized();
+    const Vec3 r1 = xn[c.b] - xn[c.a];
+    const double lin = r0.norm() + n0.dot(r1 - r0);  // linearized new length
+    const double chord = r1.norm() - lin;
+    const Vec3 n1 = r1 / r1.norm();
+    xn[c.b] -= 0.5 * chord * n1;
+    xn[c.a] += 0.5 * chord * n1;
+  }
+}
+
+double ImplicitRos2::reject(double h_new, RejectCause why) {
+  after_reject_ = true;
+  ++st_.rep.rejected;
+  ++st_.rep.rejected_by[static_cast<size_t>(why)];
+  return h_new;
+}
+
+// Scaled local error: particle displacements against tol (a), rotations against tol
+// (rad, population B only: rotation matters through the rods), and the normal gap of
+// close pairs not in contact against gap_rtol * gap + event_tol.
+double ImplicitRos2::error_norm(const VecX& err, const VecX& err_raw, int* which) const {
+  double e = 0;
+  *which = 0;
+  auto take = [&](double v, int w) {
+    if (v > e) {
+      e = v;
+      *which = w;
+    }
+  };
+  for (int b = 0; b < st_.n; ++b) {
+    take(err.segment<3>(6 * b).norm() / st_.s.tol, 0);
+    if (st_.model.springs) take(err.segment<3>(6 * b + 3).norm() / st_.s.tol, 1);
+  }
+  for (int a = 0; a < st_.n; ++a)
+    for (int b = a + 1; b < st_.n; ++b) {
+      const Vec3 d = st_.x[b] - st_.x[a];
+      const double r = d.norm(), gap = r - 2.0;
+      if (gap > 0.5 || st_.contacts.contains(a, b)) continue;
+      const double dn = (err_raw.segment<3>(6 * b) - err_raw.segment<3>(6 * a)).dot(d / r);
+      take(std::abs(dn) / (st_.s.gap_rtol * std::max(gap, 0.0) + st_.event_tol), 2);
+    }
+  return e;
+}
+
+}  // namespace shearagg::dem
