@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "dem/event_location.hpp"
 
@@ -144,7 +145,7 @@ void ImplicitRos2::linearize_contacts(const std::vector<Vec3>& xs, VecX& fs) con
     const auto f0 = st_.ff.central_force(r0 - 2.0, true);
     const Vec3 dd = (xs[c.b] - st_.x[c.b]) - (xs[c.a] - st_.x[c.a]);
     // On b; positive force = repulsion along n_ab. Normal stiffness as in normal_stiffness_only.
-    const Vec3 flin = (f0.force + f0.slope * n0.dot(dd)) * ns;
+    const Vec3 flin = (f0.force + contact_stiffness(r0 - 2.0, f0) * n0.dot(dd)) * ns;
     const Vec3 corr = flin - fnl * ns;
     fs.segment<3>(6 * c.b) += corr;
     fs.segment<3>(6 * c.a) -= corr;
@@ -163,8 +164,39 @@ void ImplicitRos2::normal_stiffness_only(contact::Jacobian& J) const {
     const Vec3 d = st_.x[blk.b] - st_.x[blk.a];
     const double r = d.norm();
     const Vec3 n = d / r;
-    blk.k = st_.ff.central_force(r - 2.0, true).slope * n * n.transpose();
+    blk.k = contact_stiffness(r - 2.0, st_.ff.central_force(r - 2.0, true)) * n * n.transpose();
   }
+}
+
+// The normal stiffness a contact enters the stage with. Steps are far longer than the
+// relaxation of the JKR normal mode (~1e-7 s), so the stage lands on the zero of the
+// linearized force: a Newton step. From the tensile side of the zero-load equilibrium
+// h_eq (a contact just formed at h = 0) the tangent is softer than the curve between h
+// and h_eq, and that Newton step overshoots (0 -> -0.55 nm against h_eq = -0.317 nm,
+// then back in three steps). There the secant to h_eq, F(h) / (h - h_eq), is used
+// instead: it lands on h_eq at zero load, and tends to the tangent as h -> h_eq. Any
+// stiffness keeps the W-method's order; the tangent is kept everywhere else (the
+// compressed side, where Newton converges monotonically, and the pull-off branch,
+// where the tangent is what lets a loaded contact break).
+double ImplicitRos2::contact_stiffness(double h, const contact::ForceAndSlope& f) const {
+  if (h <= h_eq_ || f.slope >= 0) return f.slope;
+  const double secant = f.force / (h - h_eq_);
+  return secant < f.slope ? secant : f.slope;
+}
+
+ImplicitRos2::ImplicitRos2(FlexibleState& st) : FlexibleIntegrator(st) {
+  // Zero-load equilibrium gap of a contact (F_JKR(h_eq) = 0, E10-E11), by bisection
+  // between a compressed state (repulsive) and h = 0 (adhesive).
+  double lo = -0.05, hi = 0.0;  // units of a; h_eq ~ -6e-4 a for the reference particles
+  if (!(st_.ff.central_force(lo, true).force > 0 && st_.ff.central_force(hi, true).force < 0)) {
+    h_eq_ = -std::numeric_limits<double>::infinity();  // no bracket: tangent stiffness everywhere
+    return;
+  }
+  for (int it = 0; it < 200 && hi - lo > 1e-15; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (st_.ff.central_force(mid, true).force > 0 ? lo : hi) = mid;
+  }
+  h_eq_ = 0.5 * (lo + hi);
 }
 
 // A straight (Cartesian) step of a bonded pair that turns by an angle alpha

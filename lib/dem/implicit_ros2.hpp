@@ -15,7 +15,7 @@ namespace shearagg::dem {
 
 class ImplicitRos2 final : public FlexibleIntegrator {
  public:
-  using FlexibleIntegrator::FlexibleIntegrator;
+  explicit ImplicitRos2(FlexibleState& st);
   double first_step() const override { return 1e-3; }
   double attempt(double h, double t_end) override;
 
@@ -23,6 +23,7 @@ class ImplicitRos2 final : public FlexibleIntegrator {
   double step(double h);
   void linearize_contacts(const std::vector<Vec3>& xs, Eigen::VectorXd& fs) const;
   void normal_stiffness_only(contact::Jacobian& J) const;
+  double contact_stiffness(double h, const contact::ForceAndSlope& f) const;
   void remove_bond_chords(std::vector<Vec3>& xn) const;
   double reject(double h_new, RejectCause why);
   double error_norm(const Eigen::VectorXd& err, const Eigen::VectorXd& err_raw, int* which) const;
@@ -33,6 +34,7 @@ class ImplicitRos2 final : public FlexibleIntegrator {
   Eigen::MatrixXd R_;
   Eigen::VectorXd rfe_, b0_, f_;
   contact::Jacobian jac_;
+  double h_eq_ = 0;  // zero-load equilibrium gap of a contact (units of a)
 };
 
 }  // namespace shearagg::dem

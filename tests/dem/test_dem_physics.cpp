@@ -55,6 +55,21 @@ TEST(DemPhysics, ContactRelaxesToTheJkrGapAndStaysThereUnderShear) {
   }
 }
 
+TEST(DemPhysics, ANewContactRelaxesToTheJkrGapWithoutOvershoot) {
+  // A contact formed at gap 0 relaxes (overdamped, no inertia) monotonically to the JKR
+  // zero-load gap: its gap must never pass below it. Allowance 1% of the gap (3 pm), as
+  // above: the load of the flow shifts h(F) by < 1e-5 relative. (The tangent-stiffness
+  // Newton jump of the implicit step went to -0.55 nm before coming back.)
+  for (const char* pop : {"A", "B"}) {
+    const RunConfig cfg = dem_config(pop);
+    auto sys = make_system({Vec3(0, 0, -1)}, {Vec3(0, 0, 1)}, cfg.springs_enabled());
+    sys.bonds = {dem::new_bond(sys.x, 0, 1, cfg.springs_enabled())};
+    const dem::DemReport rep = dem::simulate(sys, 0.05, cfg, settings(cfg));
+    EXPECT_GE(rep.min_gap_seen, kJkrZeroLoadGap - 0.01 * std::abs(kJkrZeroLoadGap)) << pop;
+    EXPECT_NEAR(gap(sys, 0, 1), kJkrZeroLoadGap, 0.01 * std::abs(kJkrZeroLoadGap)) << pop;
+  }
+}
+
 TEST(DemPhysics, BondedDimerOfPopulationBTumblesLikeTheRigidDoublet) {
   // Reference: the rigid-body motion of the same doublet from lib/hydro's rigid-group
   // solver (6 unknowns for the pair), integrated with RK4 at dt = 0.01 (its own error
