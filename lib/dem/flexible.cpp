@@ -38,8 +38,11 @@ void FlexibleState::accept(const std::vector<Vec3>& xn, const std::vector<Vec3>&
   rep.contacts_formed += static_cast<int>(r.formed.size());
   rep.contacts_broken += static_cast<int>(r.broken.size());
   rep.yields += r.yielded_tangential + r.yielded_torsion;
+  if (in_yield_relaxation()) ++rep.steps_after_yield;
+  if (r.yielded_tangential + r.yielded_torsion > 0) last_yield_t_ = t + dt;
   t += dt;
   ++rep.steps;
+  bool run_in = false;
   for (int a = 0; a < n; ++a)
     for (int b = a + 1; b < n; ++b) {
       const double gap = (x[b] - x[a]).norm() - 2.0;
@@ -47,7 +50,9 @@ void FlexibleState::accept(const std::vector<Vec3>& xn, const std::vector<Vec3>&
       if (gap < s.min_gap)
         numerical("runaway overlap: particles " + std::to_string(a) + " and " + std::to_string(b) + " at gap " +
                   std::to_string(gap) + " a (bound " + std::to_string(s.min_gap) + " a)");
+      if (!run_in && gap < kRunInGap && !contacts.contains(a, b)) run_in = true;
     }
+  if (run_in) ++rep.steps_in_run_in;
 }
 
 void FlexibleState::write_frame() {

@@ -49,6 +49,16 @@ struct FlexibleState {
   bool failed = false;
   DemReport rep;
   TrajectoryWriter* traj = nullptr;
+
+  // Cost diagnostics (DemReport::steps_in_run_in, steps_after_yield): a step ending with
+  // a pair not in contact closer than kRunInGap is part of a contact run-in; a step
+  // starting less than kYieldWindow after a spring yield is part of its relaxation.
+  static constexpr double kRunInGap = 0.05;     // units of a
+  static constexpr double kYieldWindow = 0.05;  // 1/gammadot (~10 relaxation times of k_t)
+  bool in_yield_relaxation() const { return t - last_yield_t_ < kYieldWindow; }
+
+ private:
+  double last_yield_t_ = -1e300;
 };
 
 class FlexibleIntegrator {

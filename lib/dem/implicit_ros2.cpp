@@ -238,9 +238,10 @@ double ImplicitRos2::error_norm(const VecX& err, const VecX& err_raw, int* which
       *which = w;
     }
   };
+  const double tol = st_.in_yield_relaxation() ? st_.s.tol * st_.s.yield_tol_factor : st_.s.tol;
   for (int b = 0; b < st_.n; ++b) {
-    take(err.segment<3>(6 * b).norm() / st_.s.tol, 0);
-    if (st_.model.springs) take(err.segment<3>(6 * b + 3).norm() / st_.s.tol, 1);
+    take(err.segment<3>(6 * b).norm() / tol, 0);
+    if (st_.model.springs) take(err.segment<3>(6 * b + 3).norm() / tol, 1);
   }
   for (int a = 0; a < st_.n; ++a)
     for (int b = a + 1; b < st_.n; ++b) {

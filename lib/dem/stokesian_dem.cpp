@@ -19,9 +19,7 @@ hydro::HydroParams dem_hydro_params(const RunConfig& cfg) {
   hydro::HydroParams p;
   const double a = cfg.system.radius;
   p.lubrication_cutoff = cfg.hydro.lubrication_cutoff / a;
-  p.lubrication_range = cfg.hydro.lubrication_range / a;
-  // Full correction up to 2/3 of the range (at most 2a, the module's default), C2 taper beyond.
-  p.lubrication_full_gap = std::min(2.0, 2.0 * p.lubrication_range / 3.0);
+  p.set_lubrication_range(cfg.hydro.lubrication_range / a);
   p.refresh_fraction = cfg.hydro.far_field_refresh;
   p.stresslets = false;  // the DEM needs velocities only
   return p;
@@ -49,6 +47,8 @@ nlohmann::json DemReport::to_json() const {
           {"rejected_by",
            {{"translation", rejected_by[0]}, {"rotation", rejected_by[1]}, {"gap", rejected_by[2]},
             {"stage_overlap", rejected_by[3]}, {"contact_event", rejected_by[4]}}},
+          {"steps_in_run_in", steps_in_run_in},
+          {"steps_after_yield", steps_after_yield},
           {"wall_seconds", wall_seconds}};
   if (rigid_used)
     j["rigid_clusters"] = {{"max_load_over_yield", rigid_max_load_ratio},
@@ -125,6 +125,8 @@ void DemReport::append(const DemReport& later) {
   far_field_rotations += later.far_field_rotations;
   for (size_t i = 0; i < limited_by.size(); ++i) limited_by[i] += later.limited_by[i];
   for (size_t i = 0; i < rejected_by.size(); ++i) rejected_by[i] += later.rejected_by[i];
+  steps_in_run_in += later.steps_in_run_in;
+  steps_after_yield += later.steps_after_yield;
   if (later.rigid_used) {
     rigid_used = true;
     rigid_max_load_ratio = std::max(rigid_max_load_ratio, later.rigid_max_load_ratio);

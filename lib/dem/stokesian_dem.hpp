@@ -26,27 +26,37 @@
 namespace shearagg::dem {
 
 struct DemSettings {
+  // Made only from a run configuration (the schema holds every configurable default):
+  // these four come from it; the caller may override any field afterwards.
+  static DemSettings from_config(const RunConfig& cfg);
   // "implicit" | "explicit-paper" | "rigid" (development only: not a configuration value
   // yet, rigid_clusters.hpp and docs/dem.md "Rigid clusters (in development)")
-  std::string integrator = "implicit";
-  double dt_base = 1e-6;                // E19 base step dt_b (internal; 1e-7 s at 10/s)
-  double tol = 1e-4;                    // local error tolerance, units of a (rad for rotations)
+  std::string integrator;               // dem.integrator
+  double dt_base = 0;                   // dem.dt_base: E19 base step dt_b (internal)
+  double tol = 0;                       // dem.rel_tol: local error tolerance, units of a (rad for rotations)
+  std::int64_t max_steps = 0;           // dem.max_steps
+  // Fixed method constants (not configuration values; docs/dem.md "The implicit integrator").
   double gap_rtol = 0.1;                // relative tolerance on the normal gap of close pairs
   double approach_fraction = 0.3;       // a pair not in contact closes at most this fraction of its gap per step
   double event_tol = 0.0;               // overshoot allowed past a switch gap (units of a); 0 -> 0.1 z0
   double dt_max = 0.25;                 // largest implicit step (1/gammadot)
   double dt_min = 1e-13;                // step-size floor: below it the run stops (numerical failure)
-  std::int64_t max_steps = 100000000;
-  double min_gap = -0.02;
+  double min_gap = -0.02;               // sanity bound on the gap of any pair (units of a): runaway overlap
+  // Implicit integrator, experimental (docs/dem.md "Cost of restructuring"): the local
+  // error tolerance is multiplied by this within 0.05/gammadot after a spring yield.
+  double yield_tol_factor = 1.0;
   // dem.integrator = "rigid": a body takes the shape of its quasi-static deformation
   // when that exceeds this somewhere (units of a; docs/dem.md "Rigid clusters").
-  double rigid_reshape_tol = 0.005;               // sanity bound on the gap of any pair (units of a): runaway overlap
+  double rigid_reshape_tol = 0.005;
+  // Output and diagnostics (set by the caller, e.g. dem-encounter's options).
   bool quiet = true;
   double progress_seconds = 2.0;        // stderr progress interval (wall time)
   std::string trajectory_path;          // extended XYZ (OVITO/ParaView) if not empty
   int trajectory_stride = 100;          // steps between frames
   std::string failure_dump_path;        // JSON dump of the last state on numerical failure
-  static DemSettings from_config(const RunConfig& cfg);
+
+ private:
+  DemSettings() = default;
 };
 
 // Why an attempted step was rejected (DemReport::rejected_by).
@@ -62,6 +72,10 @@ struct DemReport {
   // rotation, gap) and why steps were rejected (same three, stage overlap, contact event).
   std::array<std::int64_t, 3> limited_by{};
   std::array<std::int64_t, 5> rejected_by{};
+  // Where the accepted steps went (flexible integrators, flexible.hpp): steps ending with
+  // a pair not in contact closer than 0.05 a (contact run-ins), steps within 0.05/gammadot
+  // after a spring yield (its relaxation). The rest is the motion between such events.
+  std::int64_t steps_in_run_in = 0, steps_after_yield = 0;
   double wall_seconds = 0;
   // dem.integrator = "rigid" (rigid_clusters.hpp): the largest spring load of the yield
   // monitor as a fraction of its yield limit, far-field inversions of rigid bodies, the

@@ -37,6 +37,14 @@ struct HydroParams {
   // empty and stresslets() is an error). The DEM needs only velocities; this makes the
   // near-field assembly ~3x cheaper. Forces, torques and R_FE : E are unchanged.
   bool stresslets = true;
+
+  // The run configuration's rule for hydrodynamics.lubrication_range (config schema,
+  // docs/hydro.md): the correction is applied in full up to 2/3 of the range, at most
+  // 2a, and tapered to zero beyond. `range` in units of a.
+  void set_lubrication_range(double range) {
+    lubrication_range = range;
+    lubrication_full_gap = std::fmin(2.0, 2.0 * range / 3.0);
+  }
 };
 
 }  // namespace shearagg::hydro

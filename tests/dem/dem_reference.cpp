@@ -1,7 +1,11 @@
 // Writes and checks the stored DEM results of tests/data/dem (reference_cases.hpp).
 //   dem_reference golden    OUTDIR [filter]   default integrator and settings (regression)
 //   dem_reference yardstick OUTDIR [filter]   tol 1e-6, far field rebuilt at every evaluation
-//   dem_reference compare   DIR [integrator|-] [tol|-] [far_field_refresh|-] [filter] [coupling]
+//   dem_reference compare   DIR [integrator|-] [tol|-] [far_field_refresh|-] [filter] [coupling|-] [yield_tol_factor]
+//   dem_reference yardstick-from-snapshot OUTDIR SNAPSHOT AGGREGATE_ID DURATION NAME
+//       the yardstick of a population aggregate meeting a monomer (the bench's placement,
+//       bench_dem_population), over DURATION (1/gammadot): for cases that need a real
+//       aggregate (restructuring, yields); the stored file holds its input positions.
 // compare re-runs every stored case of DIR (name containing filter) with the given
 // settings ("-": the configuration's default) and prints, per case, steps, wall time,
 // outcome agreement (bonded graph) and the largest final displacement from the stored
@@ -13,6 +17,7 @@
 #include <string>
 
 #include "core/atomic_file.hpp"
+#include "population/snapshot_io.hpp"
 #include "reference_cases.hpp"
 
 using namespace shearagg;
@@ -63,13 +68,36 @@ int main(int argc, char** argv) {
       o.far_field_refresh = 0;
       return write(dir, mode == "yardstick" ? yardstick_cases() : golden_cases(), o, argc > 3 ? argv[3] : "");
     }
+    if (mode == "yardstick-from-snapshot" && argc > 6) {
+      const Population pop = read_population(argv[3]);
+      const std::int64_t id = std::atoll(argv[4]);
+      const Aggregate* big = nullptr;
+      for (const auto& a : pop.aggregates)
+        if (a.id == id) big = &a;
+      if (!big) fail(ErrorKind::Input, std::string(argv[3]) + ": no aggregate " + argv[4]);
+      ReferenceCase c;
+      c.name = argv[6];
+      c.population = pop.population_label;
+      Vec3 cm = Vec3::Zero();
+      for (const auto& p : big->x) cm += p;
+      cm /= big->size();
+      for (const auto& p : big->x) c.xi.push_back(p - cm);
+      const double R = outer_radius(*big) + 1.0;
+      c.xj = {Vec3(0.2 * R, 0.35 * R, -5 * R)};
+      c.duration = std::atof(argv[5]);
+      RunOverrides o;
+      o.tol = 1e-6;
+      o.far_field_refresh = 0;
+      return write(dir, {c}, o, "");
+    }
     if (mode == "compare") {
       RunOverrides o;
       if (argc > 3 && std::string(argv[3]) != "-") o.integrator = argv[3];
       o.tol = arg_or(argc, argv, 4, -1);
       o.far_field_refresh = arg_or(argc, argv, 5, -1);
       const std::string filter = argc > 6 ? argv[6] : "";
-      if (argc > 7) o.coupling = argv[7];
+      if (argc > 7 && std::string(argv[7]) != "-") o.coupling = argv[7];
+      o.yield_tol_factor = arg_or(argc, argv, 8, 1.0);
       std::printf("| case | N | stored steps | steps (rejected) | wall (s) | same graph | bonds | max final \\|dx\\| (a) | notes |\n");
       std::printf("|---|---|---|---|---|---|---|---|---|\n");
       std::vector<fs::path> files;
@@ -83,7 +111,10 @@ int main(int argc, char** argv) {
         dem::DemReport rep;
         const StoredResult r = run_case(ref.input, o, &rep);
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::string notes = std::to_string(rep.far_field_builds) + " far-field builds";
+        std::string notes = std::to_string(rep.far_field_builds) + " far-field builds; steps in contact run-ins " +
+                            std::to_string(rep.steps_in_run_in) + ", after yields " +
+                            std::to_string(rep.steps_after_yield) + " (" + std::to_string(rep.contacts_formed) +
+                            " contacts formed, " + std::to_string(rep.yields) + " yields)";
         if (rep.rigid_used) {
           char buf[256];
           std::snprintf(buf, sizeof buf, "max spring load %.0f%% of yield; %d hand-overs, %.2f/gammadot flexible%s%s",

@@ -169,6 +169,7 @@ struct RunOverrides {
   double tol = -1;               // < 0: the configuration's default
   double far_field_refresh = -1; // < 0: the configuration's default
   std::string coupling;          // hydrodynamics.far_field_coupling; empty: the default
+  double yield_tol_factor = 1.0; // DemSettings::yield_tol_factor
 };
 
 inline StoredResult run_case(const ReferenceCase& c, const RunOverrides& o, dem::DemReport* rep_out = nullptr,
@@ -179,6 +180,7 @@ inline StoredResult run_case(const ReferenceCase& c, const RunOverrides& o, dem:
   dem::DemSettings s = dem::DemSettings::from_config(cfg);
   if (!o.integrator.empty()) s.integrator = o.integrator;
   if (o.tol > 0) s.tol = o.tol;
+  s.yield_tol_factor = o.yield_tol_factor;
   auto sys = make_system(c.xi, c.xj, cfg.springs_enabled());
   const dem::DemReport rep = dem::simulate(sys, c.duration, cfg, s);
   if (rep_out) *rep_out = rep;
