@@ -55,10 +55,31 @@ function(shearagg_add_module name)
   target_link_libraries(shearagg_${name} PUBLIC shearagg_options Eigen3::Eigen ${M_DEPS})
 endfunction()
 
-# shearagg_add_test(NAME SOURCES ... DEPS ...): a GoogleTest program registered with CTest.
+# Test labels (ctest -L / -LE). Every test program has at least one label of this list;
+# CONTRIBUTING.md says what each means. "no_sanitizer" keeps a test out of
+# `tools/dev.sh test-sanitize`.
+set(SHEARAGG_TEST_LABELS
+  unit tool regression docs workflow                            # kind of test
+  core io population mc hydro contact dem morphology             # module under test
+  long no_sanitizer)                                             # run-time classes
+function(shearagg_check_labels name labels)
+  list(LENGTH labels n_labels)
+  if(n_labels EQUAL 0)
+    message(FATAL_ERROR "${name}: give at least one label (LABELS \"kind;module\", see CONTRIBUTING.md)")
+  endif()
+  foreach(l IN LISTS labels)
+    if(NOT l IN_LIST SHEARAGG_TEST_LABELS)
+      message(FATAL_ERROR "${name}: unknown test label '${l}' (known: ${SHEARAGG_TEST_LABELS})")
+    endif()
+  endforeach()
+endfunction()
+
+# shearagg_add_test(NAME SOURCES ... DEPS ... LABELS "a;b"): a GoogleTest program registered
+# with CTest, every test of it carrying all the labels.
 include(GoogleTest)
 function(shearagg_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  shearagg_check_labels(${name} "${T_LABELS}")
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE shearagg_options ${T_DEPS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
@@ -66,12 +87,21 @@ function(shearagg_add_test name)
     SHEARAGG_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
     SHEARAGG_TOOL_DIR="${PROJECT_BINARY_DIR}/tools"
     SHEARAGG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  # One label per test program (gtest_discover_tests does not pass a list through).
-  list(LENGTH T_LABELS n_labels)
-  if(n_labels GREATER 1)
-    message(FATAL_ERROR "shearagg_add_test(${name}): give one label")
-  endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # gtest_discover_tests splits a list given in PROPERTIES, so the labels are set by a
+  # script that CTest reads after the discovered tests (they are listed in ${name}_TESTS).
+  set(script ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+  file(WRITE ${script} "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${script})
+endfunction()
+
+# shearagg_add_script_test(NAME LABELS "a;b" COMMAND ...): a test that is a command (a
+# Python or CMake script), with the same label rules.
+function(shearagg_add_script_test name)
+  cmake_parse_arguments(S "" "" "LABELS;COMMAND" ${ARGN})
+  shearagg_check_labels(${name} "${S_LABELS}")
+  add_test(NAME ${name} COMMAND ${S_COMMAND})
+  set_tests_properties(${name} PROPERTIES LABELS "${S_LABELS}")
 endfunction()
 
 # shearagg_add_tool(NAME SOURCES ... DEPS ...): one executable in tools/.
