@@ -4,22 +4,11 @@
 #include <fstream>
 
 #include "core/error.hpp"
-
-#ifdef SHEARAGG_MORPHOLOGY_HAVE_POPULATION_IO
 #include "io/h5.hpp"
 #include "population/encounter.hpp"
 #include "population/snapshot_io.hpp"
-#endif
 
 namespace shearagg::morphology {
-
-bool snapshot_input_available() {
-#ifdef SHEARAGG_MORPHOLOGY_HAVE_POPULATION_IO
-  return true;
-#else
-  return false;
-#endif
-}
 
 bool is_hdf5_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -38,7 +27,6 @@ LoadedInput load_aggregates(const std::string& path, const LoadOptions& opt) {
     if (!is_hdf5_file(path)) {
       fmt = InputFormat::Text;
     } else {
-#ifdef SHEARAGG_MORPHOLOGY_HAVE_POPULATION_IO
       const h5::Group root = h5::open_file(path);
       const std::string f = root.has_attr("format") ? root.attr_string("format") : "";
       if (f == "shearagg-population")
@@ -48,13 +36,9 @@ LoadedInput load_aggregates(const std::string& path, const LoadOptions& opt) {
       else
         fail(ErrorKind::Input, path + ": HDF5 file is neither a population snapshot nor an encounter result "
                                       "(root attribute 'format' = '" + f + "')");
-#else
-      fmt = InputFormat::Snapshot;  // reported as unavailable below
-#endif
     }
   }
   if (fmt != InputFormat::Text) {
-#ifdef SHEARAGG_MORPHOLOGY_HAVE_POPULATION_IO
     if (opt.text.units || opt.text.radius_m)
       fail(ErrorKind::Usage, path + ": --units and --radius apply to text input only (HDF5 files store their units)");
     out.source.bonds = "stored";
@@ -77,10 +61,6 @@ LoadedInput load_aggregates(const std::string& path, const LoadOptions& opt) {
       out.source.radius_m = r.units.length;
       out.aggregates = std::move(r.aggregates);
     }
-#else
-    fail(ErrorKind::Input, path + ": HDF5 snapshot/encounter input is not available in this build "
-                                  "(shearagg_population pending); use the text aggregate list");
-#endif
   } else {
     TextImport t = read_aggregate_text(path, opt.text);
     out.source.kind = "text";

@@ -1,5 +1,5 @@
 // Loading aggregates for analysis: project population snapshots (HDF5, via
-// population/snapshot_io.hpp, when built with shearagg_population) or the plain-text
+// population/snapshot_io.hpp) or the plain-text
 // aggregate list (morphology/text_import.hpp). docs/morphology.md, "Inputs".
 #pragma once
 #include <optional>
@@ -27,9 +27,6 @@ struct LoadedInput {
   SourceInfo source;
   std::vector<Aggregate> aggregates;  // coordinates in units of a
 };
-
-// True if this build can read population snapshots and encounter results.
-bool snapshot_input_available();
 
 // True if the file starts with the HDF5 signature. Error(Input) if it cannot be opened.
 bool is_hdf5_file(const std::string& path);

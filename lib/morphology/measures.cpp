@@ -80,19 +80,9 @@ std::vector<Bond> detect_bonds(const std::vector<Vec3>& x, double bond_tol) {
   return scan_pairs(x, opt, true).bonds;
 }
 
-AggregateMorphology analyze_aggregate(const Aggregate& agg, const GeometryOptions& opt,
-                                      const std::string& context) {
+std::vector<std::pair<int, int>> checked_bond_pairs(const Aggregate& agg, const GeometryOptions& opt,
+                                                   const std::string& context) {
   const int P = agg.size();
-  if (P == 0) fail(ErrorKind::Input, context + ": empty aggregate (no particles)");
-  for (int k = 0; k < P; ++k)
-    if (!agg.x[k].allFinite())
-      fail(ErrorKind::Input, context + ": particle " + std::to_string(k) + " has a non-finite coordinate");
-
-  AggregateMorphology m;
-  m.id = agg.id;
-  m.size = P;
-
-  // Bonds: indices, uniqueness, length (bond criterion, docs/morphology.md).
   const double bond_cut = 2.0 * (1.0 + opt.bond_tol);
   std::vector<std::pair<int, int>> pairs;
   pairs.reserve(agg.bonds.size());
@@ -111,71 +101,84 @@ AggregateMorphology analyze_aggregate(const Aggregate& agg, const GeometryOption
     if (pairs[k] == pairs[k - 1])
       fail(ErrorKind::Input, context + ": bond (" + std::to_string(pairs[k].first) + ", " +
                                  std::to_string(pairs[k].second) + ") is listed twice");
+  return pairs;
+}
 
-  // Overlap beyond the stated bound.
+void check_particles(const Aggregate& agg, const std::string& context) {
+  if (agg.size() == 0) fail(ErrorKind::Input, context + ": empty aggregate (no particles)");
+  for (int k = 0; k < agg.size(); ++k)
+    if (!agg.x[k].allFinite())
+      fail(ErrorKind::Input, context + ": particle " + std::to_string(k) + " has a non-finite coordinate");
+}
+
+void check_overlap(const Aggregate& agg, const GeometryOptions& opt, const std::string& context) {
   const PairScan scan = scan_pairs(agg.x, opt, false);
   if (scan.has_overlap)
     fail(ErrorKind::Input, context + ": particles " + std::to_string(scan.overlap_p) + " and " +
                                std::to_string(scan.overlap_q) + " overlap: centre distance " +
                                fmt(scan.overlap_distance) + " a < 2a(1 - max_overlap) = " +
                                fmt(2.0 * (1.0 - opt.max_overlap)) + " a");
+}
 
-  // Centre of mass (equal masses), E1 and E21.
+Vec3 centre_of_mass(const std::vector<Vec3>& x) {
   Vec3 cm = Vec3::Zero();
-  for (const Vec3& p : agg.x) cm += p;
-  cm /= P;
-  double rmax2 = 0.0, sum_r2 = 0.0;
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
-  for (const Vec3& p : agg.x) {
-    const Vec3 r = p - cm;
-    const double r2 = r.squaredNorm();
-    rmax2 = std::max(rmax2, r2);
-    sum_r2 += r2;
-    // E23-E24 with m = 1, a = 1: I_p' = (2/5) Id + (|r|^2 Id - r r^T).
-    inertia -= r * r.transpose();
-    inertia.diagonal().array() += 0.4 + r2;
-  }
-  m.outer_radius = std::sqrt(rmax2) + 1.0;  // E1
-  const double rg2 = sum_r2 / P;
-  m.rg = std::sqrt(rg2);                    // E21, point masses
-  m.rg_sphere = std::sqrt(rg2 + 0.6);       // with the sphere self-term (3/5) a^2
+  for (const Vec3& p : x) cm += p;
+  return cm / static_cast<double>(x.size());
+}
 
-  // Coordination <n_c> = 2 n_b / P.
-  m.n_bonds = static_cast<int>(pairs.size());
-  m.mean_coordination = 2.0 * m.n_bonds / P;
+double outer_radius(const std::vector<Vec3>& x, const Vec3& cm) {
+  double rmax2 = 0.0;
+  for (const Vec3& p : x) rmax2 = std::max(rmax2, (p - cm).squaredNorm());
+  return std::sqrt(rmax2) + 1.0;  // E1
+}
 
-  // Bond graph in CSR form (neighbours in increasing index order: deterministic sums).
-  std::vector<int> start(P + 1, 0), nbr(2 * pairs.size());
+double mean_square_radius(const std::vector<Vec3>& x, const Vec3& cm) {
+  double sum_r2 = 0.0;
+  for (const Vec3& p : x) sum_r2 += (p - cm).squaredNorm();
+  return sum_r2 / static_cast<double>(x.size());
+}
+
+double radius_of_gyration(double mean_square) { return std::sqrt(mean_square); }  // E21, point masses
+
+double radius_of_gyration_sphere(double mean_square) { return std::sqrt(mean_square + 0.6); }  // + (3/5) a^2
+
+BondGraph bond_graph(int P, const std::vector<std::pair<int, int>>& pairs) {
+  BondGraph g;
+  g.start.assign(P + 1, 0);
+  g.nbr.resize(2 * pairs.size());
   for (const auto& pq : pairs) {
-    ++start[pq.first + 1];
-    ++start[pq.second + 1];
+    ++g.start[pq.first + 1];
+    ++g.start[pq.second + 1];
   }
-  for (int k = 0; k < P; ++k) start[k + 1] += start[k];
-  {
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (const auto& pq : pairs) {
-      nbr[fill[pq.first]++] = pq.second;
-      nbr[fill[pq.second]++] = pq.first;
-    }
+  for (int k = 0; k < P; ++k) g.start[k + 1] += g.start[k];
+  std::vector<int> fill(g.start.begin(), g.start.end() - 1);
+  for (const auto& pq : pairs) {
+    g.nbr[fill[pq.first]++] = pq.second;
+    g.nbr[fill[pq.second]++] = pq.first;
   }
+  return g;
+}
 
-  // Trimer angles E22: theta = 2 asin(d_ab / (4a)) for every chain a-c-b. The argument is
-  // capped at 1 (bonded centres may be up to 2a(1 + bond_tol) apart, so d_ab can exceed 4a).
+TrimerAngles trimer_angles(const std::vector<Vec3>& x, const BondGraph& g) {
+  // E22: theta = 2 asin(d_ab / (4a)) for every chain a-c-b. The argument is capped at 1
+  // (bonded centres may be up to 2a(1 + bond_tol) apart, so d_ab can exceed 4a).
   double sum_theta = 0.0;
-  std::int64_t n_chains = 0;
+  TrimerAngles t;
+  const int P = static_cast<int>(g.start.size()) - 1;
   for (int c = 0; c < P; ++c) {
-    for (int i = start[c]; i < start[c + 1]; ++i) {
-      for (int j = i + 1; j < start[c + 1]; ++j) {
-        const double d = (agg.x[nbr[i]] - agg.x[nbr[j]]).norm();
+    for (int i = g.start[c]; i < g.start[c + 1]; ++i) {
+      for (int j = i + 1; j < g.start[c + 1]; ++j) {
+        const double d = (x[g.nbr[i]] - x[g.nbr[j]]).norm();
         sum_theta += 2.0 * std::asin(std::min(1.0, d / 4.0));
-        ++n_chains;
+        ++t.n_chains;
       }
     }
   }
-  m.n_chains = n_chains;
-  m.mean_theta_deg = n_chains > 0 ? (sum_theta / n_chains) * (180.0 / M_PI) : std::nan("");
+  t.mean_theta_deg = t.n_chains > 0 ? (sum_theta / t.n_chains) * (180.0 / M_PI) : std::nan("");
+  return t;
+}
 
-  // Connected components of the bond graph (union-find).
+int bond_components(int P, const std::vector<std::pair<int, int>>& pairs) {
   std::vector<int> parent(P);
   std::iota(parent.begin(), parent.end(), 0);
   int comps = P;
@@ -186,19 +189,58 @@ AggregateMorphology analyze_aggregate(const Aggregate& agg, const GeometryOption
       --comps;
     }
   }
-  m.n_components = comps;
+  return comps;
+}
 
+Eigen::Matrix3d inertia_tensor(const std::vector<Vec3>& x, const Vec3& cm) {
+  // E23-E24 with m = 1, a = 1: I_p' = (2/5) Id + (|r|^2 Id - r r^T), summed.
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+  for (const Vec3& p : x) {
+    const Vec3 r = p - cm;
+    const double r2 = r.squaredNorm();
+    inertia -= r * r.transpose();
+    inertia.diagonal().array() += 0.4 + r2;
+  }
+  return inertia;
+}
+
+std::array<double, 3> ellipsoid_semi_axes(const Eigen::Matrix3d& inertia, int P) {
   // Inertia-equivalent ellipsoid E25-E26: s_k = sqrt(5/2 (I_1 + I_2 + I_3 - 2 I_k) / M),
-  // M = P m; the largest semi-axis belongs to the smallest moment. Sorted a1 >= a2 >= a3,
-  // AR = 2 a1 / (a2 + a3) (MODEL.md remark: the sorted form is the intended one).
+  // M = P m; the largest semi-axis belongs to the smallest moment. Sorted a1 >= a2 >= a3
+  // (the sorted form is the intended one, docs/model.md section 6).
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(inertia, Eigen::EigenvaluesOnly);
   const Eigen::Vector3d mom = es.eigenvalues();
   const double tr = mom.sum();
   std::array<double, 3> s{};
   for (int k = 0; k < 3; ++k) s[k] = std::sqrt(std::max(0.0, 2.5 * (tr - 2.0 * mom[k]) / P));
   std::sort(s.begin(), s.end(), [](double a, double b) { return a > b; });
-  m.semi_axes = s;
-  m.aspect_ratio = 2.0 * s[0] / (s[1] + s[2]);
+  return s;
+}
+
+double aspect_ratio(const std::array<double, 3>& s) { return 2.0 * s[0] / (s[1] + s[2]); }  // E26
+
+AggregateMorphology analyze_aggregate(const Aggregate& agg, const GeometryOptions& opt,
+                                      const std::string& context) {
+  check_particles(agg, context);
+  const std::vector<std::pair<int, int>> pairs = checked_bond_pairs(agg, opt, context);
+  check_overlap(agg, opt, context);
+  const int P = agg.size();
+  AggregateMorphology m;
+  m.id = agg.id;
+  m.size = P;
+  const Vec3 cm = centre_of_mass(agg.x);
+  m.outer_radius = outer_radius(agg.x, cm);
+  const double r2 = mean_square_radius(agg.x, cm);
+  m.rg = radius_of_gyration(r2);
+  m.rg_sphere = radius_of_gyration_sphere(r2);
+  m.n_bonds = static_cast<int>(pairs.size());
+  m.mean_coordination = 2.0 * m.n_bonds / P;  // <n_c> = 2 n_b / P
+  const TrimerAngles t = trimer_angles(agg.x, bond_graph(P, pairs));
+  m.n_chains = t.n_chains;
+  m.mean_theta_deg = t.mean_theta_deg;
+  m.n_components = bond_components(P, pairs);
+  m.semi_axes = ellipsoid_semi_axes(inertia_tensor(agg.x, cm), P);
+  m.aspect_ratio = aspect_ratio(m.semi_axes);
   return m;
 }
 

@@ -3,9 +3,11 @@
 // angles (E22) and the inertia-equivalent ellipsoid (E23-E26). All lengths in units of
 // the primary radius a (internal length unit, core/units.hpp). docs/morphology.md.
 #pragma once
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "population/aggregate.hpp"
@@ -53,6 +55,42 @@ PairScan scan_pairs(const std::vector<Vec3>& x, const GeometryOptions& opt, bool
 
 // Bond detection for imported geometry (docs/morphology.md, "Bond criterion").
 std::vector<Bond> detect_bonds(const std::vector<Vec3>& x, double bond_tol);
+
+// ---- One function per measure (lengths in units of a, equal masses; docs/model.md section 6).
+// The checks and measures that analyze_aggregate combines, in the order it applies them.
+
+// Error(Input) "<context>: ..." for an empty aggregate or a non-finite coordinate.
+void check_particles(const Aggregate& agg, const std::string& context);
+// The stored bonds as sorted (p < q) pairs; Error(Input) for an invalid or repeated pair or
+// a bond longer than 2a(1 + bond_tol).
+std::vector<std::pair<int, int>> checked_bond_pairs(const Aggregate& agg, const GeometryOptions& opt,
+                                                   const std::string& context);
+// Error(Input) if two centres are closer than 2a(1 - max_overlap).
+void check_overlap(const Aggregate& agg, const GeometryOptions& opt, const std::string& context);
+
+Vec3 centre_of_mass(const std::vector<Vec3>& x);             // equal masses; x non-empty
+double outer_radius(const std::vector<Vec3>& x, const Vec3& cm);  // E1: max |x_k - x_cm| + a
+double mean_square_radius(const std::vector<Vec3>& x, const Vec3& cm);  // (1/P) sum |x_k - x_cm|^2
+double radius_of_gyration(double mean_square);                // E21: point masses
+double radius_of_gyration_sphere(double mean_square);         // sqrt(Rg^2 + (3/5) a^2)
+
+// Bond graph in CSR form: the neighbours of k are nbr[start[k] .. start[k+1]), increasing.
+struct BondGraph {
+  std::vector<int> start, nbr;
+};
+BondGraph bond_graph(int P, const std::vector<std::pair<int, int>>& pairs);
+
+struct TrimerAngles {
+  std::int64_t n_chains = 0;  // chains a-c-b
+  double mean_theta_deg = 0;  // <theta> (E22), degrees; NaN without chains
+};
+TrimerAngles trimer_angles(const std::vector<Vec3>& x, const BondGraph& g);  // E22
+
+int bond_components(int P, const std::vector<std::pair<int, int>>& pairs);  // connected components
+
+Eigen::Matrix3d inertia_tensor(const std::vector<Vec3>& x, const Vec3& cm);  // E23-E24, m = 1, a = 1
+std::array<double, 3> ellipsoid_semi_axes(const Eigen::Matrix3d& inertia, int P);  // E25-E26, sorted
+double aspect_ratio(const std::array<double, 3>& semi_axes);                       // E26: 2 a1/(a2 + a3)
 
 // Validates the aggregate (non-empty, finite coordinates, bond indices in range and
 // unique, stored bond lengths <= 2(1 + bond_tol), no overlap beyond max_overlap) and

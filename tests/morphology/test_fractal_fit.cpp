@@ -1,12 +1,15 @@
 // The mass-size fit (MODEL.md E28): exact recovery without noise, the OLS formulas on a
 // hand-computed case, and coverage of the bootstrap intervals on data drawn from a known
-// power law with noise (seeded trials).
+// power law with noise (seeded trials); the selection of the fitted aggregates (FitInputs).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
+#include "morphology/fit_inputs.hpp"
 #include "morphology/fractal_fit.hpp"
 
 namespace sm = shearagg::morphology;
@@ -152,4 +155,94 @@ TEST(MorphologyFractalFit, RealizationBootstrapCoversTrueValues) {
   // (observed ratio about 1.4 at these settings) and cover at least as often.
   EXPECT_GT(wr, 1.2 * wa) << wr / trials << " vs " << wa / trials;
   EXPECT_GE(cover_df, cover_agg);
+}
+
+// ---- FitInputs: the selection of the fitted aggregates (docs/morphology.md section 5).
+
+namespace {
+std::vector<sm::FitAggregate> sizes(std::initializer_list<int> ps, std::int64_t first_id = 0) {
+  std::vector<sm::FitAggregate> v;
+  for (int P : ps) v.push_back({first_id++, P, 0.8 * std::sqrt(P), std::sqrt(0.64 * P + 0.6)});
+  return v;
+}
+}  // namespace
+
+// By hand: sets at events 100, 150, 200 of two realizations; --every 100 keeps 100 and 200,
+// --min-size 8 keeps P >= 8: 2 + 1 + 1 = 4 points, in (realization, event, id) order
+// whatever the order of the calls; n_used counts them per set; --rg sphere takes Rg_sphere.
+TEST(MorphologyFitInputs, SelectsBySizeAndEventInCanonicalOrder) {
+  auto fill = [](sm::FitInputs& in, bool reversed) {
+    std::vector<std::function<void()>> calls = {
+        [&] { in.add("a.csv", "B", "r1", 100, sizes({3, 8, 12})); },
+        [&] { in.add("b.csv", "B", "r1", 150, sizes({20, 30})); },
+        [&] { in.add("c.csv", "B", "r2", 200, sizes({9, 2}, 5)); },
+        [&] { in.add("d.csv", "", "r1", 200, sizes({1, 40})); },
+    };
+    if (reversed) std::reverse(calls.begin(), calls.end());
+    for (auto& c : calls) c();
+  };
+  sm::FitSelectionOptions o;  // min_size 8, every 100, point Rg
+  sm::FitInputs fwd(o), rev(o);
+  fill(fwd, false);
+  fill(rev, true);
+  const auto a = fwd.points(), b = rev.points();
+  ASSERT_EQ(a.points.size(), 4u);
+  const std::vector<double> P = {8, 12, 40, 9};  // r1/100 (ids 1, 2), r1/200, r2/200
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(a.points[k].size, P[k]);
+    EXPECT_EQ(a.points[k].size, b.points[k].size);
+    EXPECT_EQ(a.points[k].rg, 0.8 * std::sqrt(P[k]));
+  }
+  ASSERT_EQ(a.inputs.size(), 4u);  // every set is listed, used or not
+  EXPECT_EQ(a.inputs[0].path, "a.csv");
+  EXPECT_EQ(a.inputs[0].n_used, 2u);
+  EXPECT_EQ(a.inputs[1].path, "b.csv");
+  EXPECT_EQ(a.inputs[1].n_used, 0u);
+  EXPECT_EQ(a.inputs[2].path, "d.csv");
+  EXPECT_EQ(a.inputs[3].path, "c.csv");
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_EQ(a.inputs[k].path, b.inputs[k].path);
+  o.rg_definition = "sphere";
+  sm::FitInputs sph(o);
+  fill(sph, false);
+  EXPECT_EQ(sph.points().points[0].rg, std::sqrt(0.64 * 8 + 0.6));
+}
+
+TEST(MorphologyFitInputs, DuplicatesMixedPopulationsAndTooFewAreErrors) {
+  auto kind = [](const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const shearagg::Error& e) {
+      return e.kind();
+    }
+    return shearagg::ErrorKind::Internal;  // no error
+  };
+  using shearagg::ErrorKind;
+  sm::FitSelectionOptions o;
+  {
+    sm::FitInputs in(o);  // one (realization, event) from two files
+    in.add("a.csv", "A", "r", 100, sizes({8, 9, 10}));
+    EXPECT_EQ(kind([&] { in.add("b.h5", "A", "r", 100, sizes({8})); }), ErrorKind::Mismatch);
+  }
+  {
+    sm::FitInputs in(o);  // unknown event while every > 0
+    EXPECT_EQ(kind([&] { in.add("t.txt", "", "r", -1, sizes({8})); }), ErrorKind::Mismatch);
+  }
+  {
+    sm::FitInputs in(o);
+    in.add("a.csv", "A", "r", 100, sizes({8, 9, 10}));
+    in.add("b.csv", "B", "r", 200, sizes({8, 9, 10}));
+    EXPECT_EQ(kind([&] { in.points(); }), ErrorKind::Mismatch);
+  }
+  {
+    sm::FitInputs in(o);  // two aggregates with P >= 8 only
+    in.add("a.csv", "A", "r", 100, sizes({8, 9, 3}));
+    EXPECT_EQ(kind([&] { in.points(); }), ErrorKind::Input);
+  }
+  {
+    sm::FitInputs in(o);  // P >= 2 with Rg = 0
+    auto v = sizes({8, 9, 10});
+    v[1].rg = 0.0;
+    in.add("a.csv", "A", "r", 100, v);
+    EXPECT_EQ(kind([&] { in.points(); }), ErrorKind::Input);
+  }
 }

@@ -2,10 +2,8 @@
 // gives "tool: message" on stderr, the documented exit code, and no output file (nor a
 // temporary) left behind; good input gives deterministic outputs; HDF5 snapshots are read.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -16,13 +14,12 @@
 #include "morphology/geometries.hpp"
 #include "morphology/text_import.hpp"
 #include "population/snapshot_io.hpp"
+#include "tool_runner.hpp"
 
 namespace fs = std::filesystem;
 namespace tg = shearagg::morphology::testgeo;
 
 namespace {
-
-const std::string kTools = SHEARAGG_TOOL_DIR;
 
 class TempDir {
  public:
@@ -35,6 +32,7 @@ class TempDir {
   }
   ~TempDir() { fs::remove_all(path_); }
   std::string operator/(const std::string& f) const { return (path_ / f).string(); }
+  std::string path() const { return path_.string(); }
   std::set<std::string> files() const {
     std::set<std::string> s;
     for (const auto& e : fs::directory_iterator(path_)) s.insert(e.path().filename().string());
@@ -50,18 +48,12 @@ void write(const std::string& path, const std::string& text) {
   o << text;
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using shearagg::testing::slurp;
+using shearagg::testing::ToolRun;
 
-// Runs "tool args" with stderr to `err`; returns the exit status.
-int run(const std::string& tool, const std::string& args, const std::string& err) {
-  const std::string cmd = "'" + kTools + "/" + tool + "' " + args + " >/dev/null 2>'" + err + "'";
-  const int st = std::system(cmd.c_str());
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+// Runs "tool args" in the test's folder (tests/tool_runner.hpp: exit code, stdout, stderr).
+ToolRun run(const std::string& tool, const std::string& args, const TempDir& d) {
+  return shearagg::testing::run_tool(tool, args, d.path());
 }
 
 }  // namespace
@@ -88,40 +80,70 @@ TEST(MorphologyTools, AnalyzeBadInputFailsCleanly) {
     SCOPED_TRACE(c.name);
     TempDir d;
     write(d / "in.txt", c.text);
-    const int code = run("analyze-morphology",
-                         "'" + (d / "in.txt") + "' --csv '" + (d / "a.csv") + "' --json '" + (d / "a.json") +
-                             "' --stats '" + (d / "s.json") + "' " + c.extra,
-                         d / "err.txt");
-    EXPECT_EQ(code, c.code);
-    const std::string err = slurp(d / "err.txt");
-    EXPECT_EQ(err.rfind("analyze-morphology: ", 0), 0u) << err;
-    EXPECT_EQ(d.files(), (std::set<std::string>{"in.txt", "err.txt"}));  // no output, no temporary
+    const ToolRun r = run("analyze-morphology",
+                          "'" + (d / "in.txt") + "' --csv '" + (d / "a.csv") + "' --json '" + (d / "a.json") +
+                              "' --stats '" + (d / "s.json") + "' " + c.extra,
+                          d);
+    EXPECT_EQ(r.code, c.code);
+    EXPECT_EQ(r.err.rfind("analyze-morphology: ", 0), 0u) << r.err;
+    EXPECT_EQ(d.files(), (std::set<std::string>{"in.txt"}));  // no output, no temporary
   }
   {
     TempDir d;  // missing input file
-    EXPECT_EQ(run("analyze-morphology", "'" + (d / "none.txt") + "' --csv '" + (d / "a.csv") + "'", d / "err.txt"), 3);
-    EXPECT_EQ(d.files(), (std::set<std::string>{"err.txt"}));
+    EXPECT_EQ(run("analyze-morphology", "'" + (d / "none.txt") + "' --csv '" + (d / "a.csv") + "'", d).code, 3);
+    EXPECT_EQ(d.files(), (std::set<std::string>{}));
   }
   {
     TempDir d;  // no output requested
     write(d / "in.txt", "1 0 0 0\n");
-    EXPECT_EQ(run("analyze-morphology", "'" + (d / "in.txt") + "'", d / "err.txt"), 2);
+    EXPECT_EQ(run("analyze-morphology", "'" + (d / "in.txt") + "'", d).code, 2);
   }
   {
     TempDir d;  // output folder missing -> Io
     write(d / "in.txt", "1 0 0 0\n");
-    EXPECT_EQ(run("analyze-morphology", "'" + (d / "in.txt") + "' --csv '" + (d / "no/a.csv") + "'", d / "err.txt"), 7);
-    EXPECT_EQ(d.files(), (std::set<std::string>{"in.txt", "err.txt"}));
+    EXPECT_EQ(run("analyze-morphology", "'" + (d / "in.txt") + "' --csv '" + (d / "no/a.csv") + "'", d).code, 7);
+    EXPECT_EQ(d.files(), (std::set<std::string>{"in.txt"}));
+  }
+}
+
+// The outputs are one result: when one of them cannot be written, none is (not even those
+// whose folder is fine), and an output file from before is left as it was.
+TEST(MorphologyTools, AnalyzeWritesAllOutputsOrNone) {
+  const std::string in = "1 0 0 0\n1 2 0 0\n";
+  {
+    TempDir d;  // --json into a missing folder: no --csv either, the old a.csv untouched
+    write(d / "in.txt", in);
+    write(d / "a.csv", "old\n");
+    const ToolRun r = run("analyze-morphology",
+                          "'" + (d / "in.txt") + "' --csv '" + (d / "a.csv") + "' --json '" + (d / "no/a.json") +
+                              "' --stats '" + (d / "s.json") + "'",
+                          d);
+    EXPECT_EQ(r.code, 7) << r.err;
+    EXPECT_EQ(d.files(), (std::set<std::string>{"in.txt", "a.csv"}));
+    EXPECT_EQ(slurp(d / "a.csv"), "old\n");
+  }
+  {
+    TempDir d;  // --stats names a folder: found after the other two are complete
+    write(d / "in.txt", in);
+    fs::create_directories(d / "s.json");
+    const ToolRun r = run("analyze-morphology",
+                          "'" + (d / "in.txt") + "' --csv '" + (d / "a.csv") + "' --json '" + (d / "a.json") +
+                              "' --stats '" + (d / "s.json") + "'",
+                          d);
+    EXPECT_EQ(r.code, 7) << r.err;
+    EXPECT_EQ(r.err.rfind("analyze-morphology: ", 0), 0u) << r.err;
+    EXPECT_EQ(d.files(), (std::set<std::string>{"in.txt", "s.json"}));
+    EXPECT_TRUE(fs::is_empty(d / "s.json"));
   }
 }
 
 TEST(MorphologyTools, HelpAndVersionExitZero) {
   TempDir d;
-  EXPECT_EQ(run("analyze-morphology", "--help", d / "err.txt"), 0);
-  EXPECT_EQ(run("analyze-morphology", "--version", d / "err.txt"), 0);
-  EXPECT_EQ(run("fit-fractal", "--help", d / "err.txt"), 0);
-  EXPECT_EQ(run("fit-fractal", "--version", d / "err.txt"), 0);
-  EXPECT_EQ(run("fit-fractal", "", d / "err.txt"), 2);  // inputs and -o are required
+  EXPECT_EQ(run("analyze-morphology", "--help", d).code, 0);
+  EXPECT_EQ(run("analyze-morphology", "--version", d).code, 0);
+  EXPECT_EQ(run("fit-fractal", "--help", d).code, 0);
+  EXPECT_EQ(run("fit-fractal", "--version", d).code, 0);
+  EXPECT_EQ(run("fit-fractal", "", d).code, 2);  // inputs and -o are required
 }
 
 // A chain of 3 in metres (a = 500 nm) and a monomer. By hand: chain R = 3a = 1.5e-6 m,
@@ -132,9 +154,10 @@ TEST(MorphologyTools, AnalyzeTextWritesAllOutputsDeterministically) {
   write(d / "in.txt", "units m\nradius 5e-7\n5 0 0 0\n5 1e-6 0 0\n5 2e-6 0 0\n9 1e-5 0 0\n");
   const std::string args = "'" + (d / "in.txt") + "' --csv '" + (d / "a.csv") + "' --json '" + (d / "a.json") +
                            "' --stats '" + (d / "s.json") + "' --realization r1 --event 300";
-  ASSERT_EQ(run("analyze-morphology", args, d / "err.txt"), 0) << slurp(d / "err.txt");
+  const ToolRun first = run("analyze-morphology", args, d);
+  ASSERT_EQ(first.code, 0) << first.err;
   const std::string csv = slurp(d / "a.csv"), js = slurp(d / "a.json"), st = slurp(d / "s.json");
-  ASSERT_EQ(run("analyze-morphology", args, d / "err.txt"), 0);
+  ASSERT_EQ(run("analyze-morphology", args, d).code, 0);
   EXPECT_EQ(slurp(d / "a.csv"), csv);
   EXPECT_EQ(slurp(d / "a.json"), js);
   EXPECT_EQ(slurp(d / "s.json"), st);
@@ -206,9 +229,9 @@ TEST(MorphologyTools, FitFractalEndToEnd) {
   std::string fwd, rev;
   for (const auto& f : files) fwd += "'" + f + "' ";
   for (auto it = files.rbegin(); it != files.rend(); ++it) rev += "'" + *it + "' ";
-  ASSERT_EQ(run("fit-fractal", fwd + "-o '" + (d / "fit.json") + "' --bootstrap 300", d / "err.txt"), 0)
-      << slurp(d / "err.txt");
-  ASSERT_EQ(run("fit-fractal", rev + "-o '" + (d / "fit2.json") + "' --bootstrap 300", d / "err.txt"), 0);
+  const ToolRun fit = run("fit-fractal", fwd + "-o '" + (d / "fit.json") + "' --bootstrap 300", d);
+  ASSERT_EQ(fit.code, 0) << fit.err;
+  ASSERT_EQ(run("fit-fractal", rev + "-o '" + (d / "fit2.json") + "' --bootstrap 300", d).code, 0);
   const std::string out = slurp(d / "fit.json");
   EXPECT_TRUE(out == slurp(d / "fit2.json")) << "output depends on the order of the inputs";
   const auto j = nlohmann::json::parse(out);
@@ -221,7 +244,7 @@ TEST(MorphologyTools, FitFractalEndToEnd) {
   EXPECT_EQ(j["data"]["P"].size(), expect_used);
   EXPECT_EQ(j["fit_line"]["rg_a"].size(), 50u);
   // --every 0 uses the event-150 tables too.
-  ASSERT_EQ(run("fit-fractal", fwd + "-o '" + (d / "fit3.json") + "' --bootstrap 50 --every 0", d / "err.txt"), 0);
+  ASSERT_EQ(run("fit-fractal", fwd + "-o '" + (d / "fit3.json") + "' --bootstrap 50 --every 0", d).code, 0);
   EXPECT_GT(nlohmann::json::parse(slurp(d / "fit3.json"))["n_aggregates"].get<std::size_t>(), expect_used);
 }
 
@@ -249,18 +272,41 @@ TEST(MorphologyTools, FitFractalBadInputFailsCleanly) {
     SCOPED_TRACE(c.name);
     TempDir d;
     std::string args;
-    std::set<std::string> expect = {"err.txt"};
+    std::set<std::string> expect;
     for (std::size_t k = 0; k < c.tables.size(); ++k) {
       const std::string f = "t" + std::to_string(k) + ".csv";
       write(d / f, c.tables[k]);
       args += "'" + (d / f) + "' ";
       expect.insert(f);
     }
-    EXPECT_EQ(run("fit-fractal", args + "-o '" + (d / "fit.json") + "' --bootstrap 20 " + c.extra, d / "err.txt"), c.code);
-    const std::string err = slurp(d / "err.txt");
-    EXPECT_EQ(err.rfind("fit-fractal: ", 0), 0u) << err;
+    const ToolRun r = run("fit-fractal", args + "-o '" + (d / "fit.json") + "' --bootstrap 20 " + c.extra, d);
+    EXPECT_EQ(r.code, c.code);
+    EXPECT_EQ(r.err.rfind("fit-fractal: ", 0), 0u) << r.err;
     EXPECT_EQ(d.files(), expect);
   }
+}
+
+// The same input file given twice, under any name, is a usage error (exit 2, nothing
+// written): it would count every aggregate twice. A copy under another name holds the same
+// (realization, event) and is a mismatch (exit 6), as for any two files of one snapshot.
+TEST(MorphologyTools, FitFractalRefusesTheSameInputTwice) {
+  TempDir d;
+  write(d / "t.csv", power_law_table("r", 100, 1, 30));
+  write(d / "copy.csv", slurp(d / "t.csv"));
+  fs::create_symlink(d / "t.csv", d / "link.csv");
+  fs::create_hard_link(d / "t.csv", d / "hard.csv");
+  const std::string out = " -o '" + (d / "fit.json") + "' --bootstrap 20";
+  for (const std::string second : {"t.csv", "./t.csv", "link.csv", "hard.csv"}) {
+    SCOPED_TRACE(second);
+    const ToolRun r = run("fit-fractal", "'" + (d / "t.csv") + "' '" + second + "'" + out, d);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("given twice"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(d / "fit.json"));
+  }
+  EXPECT_EQ(run("fit-fractal", "'" + (d / "t.csv") + "' '" + (d / "copy.csv") + "'" + out, d).code, 6);
+  EXPECT_FALSE(fs::exists(d / "fit.json"));
+  const ToolRun once = run("fit-fractal", "'" + (d / "t.csv") + "'" + out, d);
+  EXPECT_EQ(once.code, 0) << once.err;
 }
 
 // HDF5 population snapshot in, through the project's writer: source fields come from the
@@ -290,10 +336,8 @@ TEST(MorphologyTools, AnalyzeAndFitReadSnapshots) {
     shearagg::write_population(f, pop);
     snaps.push_back(f);
   }
-  ASSERT_EQ(run("analyze-morphology", "'" + snaps[0] + "' --json '" + (d / "a.json") + "' --stats '" + (d / "s.json") + "'",
-                d / "err.txt"),
-            0)
-      << slurp(d / "err.txt");
+  const ToolRun an = run("analyze-morphology", "'" + snaps[0] + "' --json '" + (d / "a.json") + "' --stats '" + (d / "s.json") + "'", d);
+  ASSERT_EQ(an.code, 0) << an.err;
   const auto j = nlohmann::json::parse(slurp(d / "a.json"));
   EXPECT_EQ(j["source"]["kind"], "snapshot");
   EXPECT_EQ(j["source"]["realization"], "42");
@@ -305,10 +349,8 @@ TEST(MorphologyTools, AnalyzeAndFitReadSnapshots) {
   EXPECT_EQ(ch["P"], 4);
   EXPECT_NEAR(ch["R_a"].get<double>(), 4.0, 1e-9);  // 1e-9: SI round trip through the file
   EXPECT_NEAR(ch["mean_coordination"].get<double>(), 1.5, 1e-15);
-  ASSERT_EQ(run("fit-fractal", "'" + snaps[0] + "' '" + snaps[1] + "' -o '" + (d / "fit.json") + "' --bootstrap 50",
-                d / "err.txt"),
-            0)
-      << slurp(d / "err.txt");
+  const ToolRun fit = run("fit-fractal", "'" + snaps[0] + "' '" + snaps[1] + "' -o '" + (d / "fit.json") + "' --bootstrap 50", d);
+  ASSERT_EQ(fit.code, 0) << fit.err;
   const auto f = nlohmann::json::parse(slurp(d / "fit.json"));
   EXPECT_EQ(f["n_aggregates"], 12);  // 6 trees with P >= 8 in each snapshot; the chain of 4 is too small
   EXPECT_EQ(f["n_realizations"], 1);
@@ -316,7 +358,7 @@ TEST(MorphologyTools, AnalyzeAndFitReadSnapshots) {
   // An HDF5 file that is not a shearagg file is an input error.
   {
     write(d / "trunc.h5", slurp(snaps[0]).substr(0, 200));
-    EXPECT_EQ(run("analyze-morphology", "'" + (d / "trunc.h5") + "' --csv '" + (d / "x.csv") + "'", d / "err.txt"), 3);
+    EXPECT_EQ(run("analyze-morphology", "'" + (d / "trunc.h5") + "' --csv '" + (d / "x.csv") + "'", d).code, 3);
     EXPECT_FALSE(fs::exists(d / "x.csv"));
   }
 }

@@ -44,9 +44,7 @@ int main(int argc, char** argv) {
   return run_tool(app, "analyze-morphology", argc, argv, [&] {
     if (csv.empty() && json_out.empty() && stats_out.empty())
       fail(ErrorKind::Usage, "nothing to do: give at least one of --csv, --json, --stats");
-    {
-      require_distinct_paths({input}, {csv, json_out, stats_out});
-    }
+    require_distinct_paths({input}, {csv, json_out, stats_out});
     if (!(bond_tol >= 0.0 && bond_tol < 1.0)) fail(ErrorKind::Usage, "--bond-tol must be in [0, 1)");
     if (!(max_overlap >= 0.0 && max_overlap < 1.0)) fail(ErrorKind::Usage, "--max-overlap must be in [0, 1)");
     if (ar_min < 1) fail(ErrorKind::Usage, "--ar-min-size must be >= 1");
@@ -69,18 +67,17 @@ int main(int argc, char** argv) {
     const LoadedInput in = load_aggregates(input, lo);
     if (in.aggregates.empty()) fail(ErrorKind::Input, input + ": no aggregates");
     const auto m = analyze_aggregates(in.aggregates, lo.text.geometry, input);
-    // Everything is computed before anything is written: a failure leaves no output.
-    std::string csv_text, json_text, stats_text;
-    if (!csv.empty()) csv_text = aggregates_csv(in.source, m);
-    if (!json_out.empty()) json_text = dump_json(aggregates_json(in.source, m));
+    // Everything is computed first, and the outputs are written as one: a failure at any
+    // point, also while writing, leaves none of them behind.
+    std::vector<std::pair<std::string, std::string>> outputs;
+    if (!csv.empty()) outputs.emplace_back(csv, aggregates_csv(in.source, m));
+    if (!json_out.empty()) outputs.emplace_back(json_out, dump_json(aggregates_json(in.source, m)));
     if (!stats_out.empty()) {
       StatisticsOptions so;
       so.ar_min_size = ar_min;
       so.ar_bin_width = ar_bin;
-      stats_text = dump_json(statistics_json(in.source, compute_statistics(m, so)));
+      outputs.emplace_back(stats_out, dump_json(statistics_json(in.source, compute_statistics(m, so))));
     }
-    if (!csv.empty()) write_text_atomically(csv, csv_text);
-    if (!json_out.empty()) write_text_atomically(json_out, json_text);
-    if (!stats_out.empty()) write_text_atomically(stats_out, stats_text);
+    write_text_files_atomically(outputs);
   });
 }
