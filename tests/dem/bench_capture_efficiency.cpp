@@ -1,4 +1,4 @@
-// Study (issue 5): monomer-monomer capture in shear with the Stokesian DEM. For
+// Study: monomer-monomer capture in shear with the Stokesian DEM. For
 // directions phi in the quarter disc (x = r cos phi, y = r sin phi; the other quarters
 // follow from the symmetries x -> -x and (y, z) -> (-y, -z) of the flow), the critical
 // offset r_c(phi) is found by bisection; the capture efficiency is the captured shear

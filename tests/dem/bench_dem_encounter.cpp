@@ -1,4 +1,4 @@
-// Benchmark (issue 5): wall time and step count of one full encounter (E20 duration)
+// Benchmark: wall time and step count of one full encounter (E20 duration)
 // with the default integrator, for N = 2, ~10 and ~50 particles, populations A and B,
 // and the explicit reference (E19) timed over a measured fraction and extrapolated.
 // Usage: bench_dem_encounter [max_particles=60] [tol=config default] [n_rot=8] [min_particles=0] [fraction=1] [reference=1]

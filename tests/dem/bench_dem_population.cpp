@@ -1,4 +1,4 @@
-// Benchmark (issue 11): one full E20 encounter of a big aggregate taken from a
+// Benchmark: one full E20 encounter of a big aggregate taken from a
 // population snapshot with a monomer, as the reference run's workload (a big aggregate
 // meeting a monomer: its rate grows as R_ij^3).
 // Usage: bench_dem_population SNAPSHOT.h5 AGGREGATE_ID [integrator=implicit] [fraction=1] [tol=config]

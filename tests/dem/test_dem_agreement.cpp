@@ -1,5 +1,5 @@
 // The default (implicit ROS2) integrator against the published explicit scheme
-// (explicit Euler, dt = min(dt_b, dt_opt), E19) on the same encounters (issue 5):
+// (explicit Euler, dt = min(dt_b, dt_opt), E19) on the same encounters:
 // monomer-monomer head-on and grazing, monomer-dimer, dimer-dimer, a nine-particle
 // cluster with a monomer, populations A and B. The reference needs ~1e6 steps per
 // 1/gammadot, so the encounters are shortened: the partner starts 0.2-0.5 a from
@@ -84,9 +84,9 @@ TEST(DemAgreement, ImplicitMatchesTheExplicitReferenceOnShortenedEncounters) {
       int cross = 0;  // bonds between i and j in the reference
       for (const auto& b : ref.bonds) cross += (b.p < ref.n_i) != (b.q < ref.n_i) ? 1 : 0;
       EXPECT_EQ(cross > 0, c.forms_contact) << pop << " " << c.name << ": the case does not test what it names";
-      // Aim of issue 5: final positions within 1e-2 a.
+      // The aim: final positions within 1e-2 a (docs/dem.md).
       EXPECT_LT(d, 1e-2) << pop << " " << c.name;
-      // Issue 5's >= 1000x is for whole encounters (bench_dem_encounter: 1868-11806x,
+      // The aim of >= 1000x fewer steps is for whole encounters (bench_dem_encounter: 1868-11806x,
       // docs/performance.md). These 0.6/gammadot windows are all transient (the JKR
       // relaxation of contacts built at gap 0, capture, a new bond), where the implicit
       // steps are shortest: measured 708-9677x; required 500x.

@@ -1,4 +1,4 @@
-// Physics checks of the Stokesian DEM (MODEL.md section 5; issue 5), each against an
+// Physics checks of the Stokesian DEM (MODEL.md section 5), each against an
 // independent value: the undisturbed flow, the JKR equilibrium gap of MODEL.md 4.2,
 // the rigid-doublet motion from the rigid-body solver of lib/hydro, exact symmetry
 // between populations A and B for monomers, and conservation.

@@ -1,4 +1,4 @@
-// Benchmark (issue 2): one Monte Carlo event's bookkeeping as the workflow runs it,
+// Benchmark: one Monte Carlo event's bookkeeping as the workflow runs it,
 // whole-process wall time including HDF5 I/O: mc-schedule + population-update,
 // with N_a = 300 aggregates (a 400-particle population after 100 ballistic events).
 // The in-process cost of the same two steps is measured separately.

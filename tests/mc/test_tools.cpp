@@ -76,7 +76,7 @@ TEST(Tools, ChainIsDeterministicAndConservesParticles) {
 }
 
 TEST(Tools, AggregatesThatKeepTheirIdKeepTheirLineage) {
-  // Issue 12: a missed encounter used to reset parent_a, parent_b, born_event and
+  // Regression: a missed encounter used to reset parent_a, parent_b, born_event and
   // clone_of of both aggregates to -1 (population A, seed 5, N0 = 20, ballistic: event
   // 12 misses). Every aggregate present before and after an event keeps its lineage,
   // over doublings (clones) and misses.
@@ -149,7 +149,7 @@ class BadInput : public ::testing::Test {
 };
 
 TEST_F(BadInput, OutputThatIsAnInputIsRefusedAndTheInputKept) {
-  // Issue 12: an output path naming an input overwrote it. Every tool refuses it
+  // Regression: an output path naming an input overwrote it. Every tool refuses it
   // (exit 2, both paths named), also through another spelling of the same path, and
   // the input is byte-identical afterwards.
   const auto bytes = [&](const std::string& f) {
@@ -189,7 +189,7 @@ TEST_F(BadInput, OutputThatIsAnInputIsRefusedAndTheInputKept) {
 }
 
 TEST_F(BadInput, DemEncounterRefusesAStrideOrDurationItWouldReplace) {
-  // Issue 12: --stride <= 0 silently became 1, --duration nan silently meant E20,
+  // Regression: --stride <= 0 silently became 1, --duration nan silently meant E20,
   // --duration inf ran forever. Each is a usage error naming the option; no output.
   const std::string base = "--config run.json --snapshot s0.h5 --event e0.json --out r1.h5 --trajectory t1.xyz ";
   for (const std::string bad : {"--stride 0", "--stride -3", "--duration nan", "--duration inf", "--duration -1",

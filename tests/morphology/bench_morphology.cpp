@@ -1,4 +1,4 @@
-// Benchmark of the morphology analysis (issue 6): 100 000 aggregates of mixed sizes,
+// Benchmark of the morphology analysis: 100 000 aggregates of mixed sizes,
 // P uniform in 1..200 (mean 100.5, about 1e7 particles). To keep memory small, a pool of
 // 2000 distinct random-sticking aggregates is cycled 50 times (the work per aggregate is
 // the same as for 100 000 distinct ones). Run:
