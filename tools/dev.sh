@@ -2,8 +2,10 @@
 # shearagg developer driver. Every command does its own set-up first (Debian
 # packages via tools/setup-debian.sh, then a CMake build), so each works on a fresh
 # Debian 12 machine:
-#   tools/dev.sh run [CONFIG]  build, then run the Snakemake workflow (default config/quick.yaml)
-#   tools/dev.sh test          build Release (-Werror) and run every test
+#   tools/dev.sh run [CONFIG]  build, then run the Snakemake workflow (default config/quick.yaml);
+#                              resumes an interrupted run (also after kill -9: stale lock removed)
+#   tools/dev.sh workflow DIR ARGS  the workflow in DIR with snakemake ARGS, without set-up and build
+#   tools/dev.sh test          build Release (-Werror) and run every test (the SLURM one as root only)
 #   tools/dev.sh test-sanitize the tests again under AddressSanitizer + UBSan (Debug build,
 #                              -O1; the long explicit-reference and workflow tests excluded)
 #   tools/dev.sh build         Release build only (build/)
@@ -29,15 +31,47 @@ build() {  # build DIR TYPE [extra cmake args]
   cmake --build "$ROOT/$dir" -j "$JOBS"
 }
 
+# Runs the workflow in DIR (resumable: --rerun-incomplete). A run killed hard (kill -9,
+# power cut) leaves Snakemake's lock behind, and Snakemake then refuses to start until
+# --unlock. The lock is stale unless a snakemake process still works in DIR: this
+# function looks for one (a process whose command line names snakemake and whose working
+# folder is DIR) and removes a lock only when there is none; with one it stops with a
+# message naming the process (two runs in one folder would corrupt each other's files).
+run_workflow() {  # run_workflow DIR SNAKEMAKE-ARGS...
+  local dir="$1"; shift
+  local smk=(snakemake --snakefile "$ROOT/workflow/Snakefile" --directory "$dir" --cores "$JOBS" --rerun-incomplete)
+  if [ -n "$(ls -A "$dir/.snakemake/locks" 2>/dev/null)" ]; then
+    local p real
+    real="$(cd "$dir" && pwd -P)"
+    for p in /proc/[0-9]*; do
+      [ "$(readlink "$p/cwd" 2>/dev/null)" = "$real" ] || continue
+      # snakemake itself: "snakemake ..." or "python3 /usr/bin/snakemake ..."
+      if tr '\0' '\n' <"$p/cmdline" 2>/dev/null | head -n 2 | grep -qE '(^|/)snakemake$'; then
+        echo "dev.sh: snakemake (pid ${p#/proc/}) is running in $dir: wait for it or stop it first" >&2
+        exit 1
+      fi
+    done
+    echo "dev.sh: removing the stale Snakemake lock of an interrupted run in $dir"
+    "${smk[@]}" --unlock "$@" >/dev/null
+  fi
+  exec "${smk[@]}" "$@"
+}
+
 cmd="${1:-}"; shift || true
 case "$cmd" in
   build)
     setup; build build Release -DSHEARAGG_WERROR=ON "$NATIVE" ;;
   test)
-    setup
+    # Root also gets the SLURM test (workflow_slurm starts a one-node SLURM: slurm-wlm, munge).
+    if [ "$(id -u)" -eq 0 ]; then
+      bash "$ROOT/tools/setup-debian.sh" slurm; exclude=()
+    else
+      setup; exclude=(-LE slurm)
+      echo "dev.sh: not root: the SLURM test (label slurm) is left out; as root: cd build && ctest -L slurm"
+    fi
     build build Release -DSHEARAGG_WERROR=ON "$NATIVE"
     echo "== tests (Release, -Werror) =="
-    (cd build && ctest --output-on-failure -j "$JOBS" --timeout 900)
+    (cd build && ctest --output-on-failure -j "$JOBS" --timeout 900 "${exclude[@]}")
     ;;
   test-sanitize)
     setup
@@ -49,11 +83,15 @@ case "$cmd" in
   run)
     setup; build build Release "$NATIVE"
     config="${1:-config/quick.yaml}"
-    exec snakemake --snakefile workflow/Snakefile --configfile "$config" --cores "$JOBS" --rerun-incomplete \
-      --config "bin_dir=$ROOT/build/tools" python="$SHEARAGG_PYTHON" ;;
+    run_workflow "$ROOT" --configfile "$config" --config "bin_dir=$ROOT/build/tools" python="$SHEARAGG_PYTHON" ;;
+  workflow)
+    # The second half of 'run' without set-up and build: tools/dev.sh workflow DIR SNAKEMAKE-ARGS...
+    [ $# -ge 1 ] || { echo "dev.sh: workflow DIR [snakemake arguments]" >&2; exit 2; }
+    dir="$(cd "$1" && pwd)"; shift
+    run_workflow "$dir" "$@" ;;
   bench)
     setup; build build Release "$NATIVE"
     for b in build/bench/*; do [ -x "$b" ] && "$b"; done ;;
   *)
-    sed -n '2,12p' "$0"; exit 2 ;;
+    sed -n '2,14p' "$0"; exit 2 ;;
 esac

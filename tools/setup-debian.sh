@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages shearagg needs. Idempotent: packages already
 # present are skipped, so a second run costs a few dpkg queries and no network.
+#   tools/setup-debian.sh            build, tests, workflow, trajectories and movies
+#   tools/setup-debian.sh slurm      also slurm-wlm + munge (tools/slurm-local.sh, test workflow_slurm)
+#   tools/setup-debian.sh paraview   also ParaView's Python (tools/check-paraview.py; ~1 GB)
 set -euo pipefail
 
 PKGS=(
@@ -9,7 +12,15 @@ PKGS=(
   googletest libgtest-dev libbenchmark-dev
   snakemake python3-h5py python3-matplotlib python3-numpy python3-scipy python3-yaml
   python3-jsonschema
+  python3-meshio python3-ase ffmpeg
 )
+for extra in "$@"; do
+  case "$extra" in
+    slurm) PKGS+=(slurm-wlm munge) ;;
+    paraview) PKGS+=(python3-paraview) ;;
+    *) echo "setup-debian: unknown package group '$extra' (slurm, paraview)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${PKGS[@]}"; do

@@ -501,7 +501,7 @@ class RigidEngine {
   }
 
   void frame(const std::vector<Vec3>& x) {
-    if (traj_) traj_->frame(t_, rep_.steps, x, contacts_.size());
+    if (traj_) traj_->frame(t_, rep_.steps, x, contacts_);
   }
 
   // A spring within this fraction of its yield limit ends the rigid description: the

@@ -111,6 +111,7 @@ class Engine {
  private:
   void loop(double duration, Clock::time_point last_progress, double h) {
     while (t_ < duration * (1 - 1e-14)) {
+      const std::int64_t steps_before = rep_.steps;  // a frame only after an accepted step
       if (rep_.steps + rep_.rejected >= s_.max_steps)
         numerical("more than dem.max_steps = " + std::to_string(s_.max_steps) + " steps");
       if (s_.integrator == "explicit-paper") {
@@ -126,7 +127,7 @@ class Engine {
                      duration, 100 * t_ / duration, static_cast<long long>(rep_.steps),
                      static_cast<long long>(rep_.rejected), contacts_.size());
       }
-      if (traj_ && rep_.steps % std::max(1, s_.trajectory_stride) == 0) write_frame();
+      if (traj_ && rep_.steps != steps_before && rep_.steps % std::max(1, s_.trajectory_stride) == 0) write_frame();
     }
   }
 
@@ -418,7 +419,7 @@ class Engine {
   }
 
   void write_frame() {
-    if (traj_) traj_->frame(t_, rep_.steps, x_, contacts_.size());
+    if (traj_) traj_->frame(t_, rep_.steps, x_, contacts_);
   }
 
   [[noreturn]] void numerical(const std::string& what) {
@@ -514,7 +515,9 @@ DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, 
     fail(ErrorKind::Usage, "unknown integrator '" + s.integrator + "' (implicit, explicit-paper, rigid)");
   const auto wall0 = Clock::now();
   std::unique_ptr<TrajectoryWriter> traj;
-  if (!s.trajectory_path.empty()) traj = std::make_unique<TrajectoryWriter>(s.trajectory_path, cfg.units(), sys.origin);
+  if (!s.trajectory_path.empty())
+    traj = std::make_unique<TrajectoryWriter>(s.trajectory_path, cfg.units(), sys.origin,
+                                              std::array<std::int64_t, 2>{sys.id_i, sys.id_j});
   DemReport rep;
   if (s.integrator == "rigid") {
     // Rigid clusters while the yield monitor allows; a flexible window (the implicit

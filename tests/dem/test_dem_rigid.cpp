@@ -1,6 +1,6 @@
 // The rigid-cluster integrator (in development, rigid_clusters.hpp) where it is proven,
 // against the yardstick (tests/data/dem/yardstick, tol 1e-6 with the far field exact at
-// every evaluation), and the trajectory writer's frame rule.
+// every evaluation). The trajectory writer's frame rule: test_trajectory.cpp.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -8,7 +8,6 @@
 #include <fstream>
 
 #include "core/error.hpp"
-#include "dem/trajectory.hpp"
 #include "reference_cases.hpp"
 
 using namespace shearagg;
@@ -59,32 +58,4 @@ TEST(RigidClusters, RefusesPopulationA) {
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::Usage);
   }
-}
-
-TEST(Trajectory, OneFramePerStepCountAndNothingLeftOnDiscard) {
-  const std::string dir = ::testing::TempDir();
-  const std::string path = dir + "/shearagg_traj_test.xyz";
-  const Units u = Units::from_physical(5e-7, 10.0, 1e-3);
-  {
-    dem::TrajectoryWriter w(path, u, {0, 1});
-    const std::vector<Vec3> x = {Vec3::Zero(), Vec3(2, 0, 0)};
-    w.frame(0.0, 0, x, 0);
-    w.frame(0.1, 0, x, 0);  // a rejected step: the count did not advance
-    w.frame(0.2, 1, x, 1);
-    w.close();
-  }
-  std::ifstream in(path);
-  int headers = 0;
-  std::string line, first_time, second_time;
-  while (std::getline(in, line))
-    if (line.rfind("Properties=", 0) == 0) ++headers;
-  EXPECT_EQ(headers, 2);
-  std::filesystem::remove(path);
-  {
-    dem::TrajectoryWriter w(path, u, {0});
-    w.frame(0.0, 0, {Vec3::Zero()}, 0);
-    w.discard();
-  }
-  EXPECT_FALSE(std::filesystem::exists(path));
-  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
 }

@@ -14,11 +14,15 @@ set(_wf_tools ${PROJECT_BINARY_DIR}/tools)
 set(_wf_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 
 function(shearagg_workflow_test name check timeout heavy)
+  set(labels "workflow;no_sanitizer")
+  if(ARGN)
+    set(labels "${ARGN};no_sanitizer")
+  endif()
   add_test(NAME ${name}
            COMMAND ${SHEARAGG_WF_PYTHON} ${_wf_driver} ${check}
                    --source ${PROJECT_SOURCE_DIR} --bin ${_wf_tools} --work ${_wf_work})
   set_tests_properties(${name} PROPERTIES
-    LABELS "workflow;no_sanitizer"
+    LABELS "${labels}"
     TIMEOUT ${timeout}
     SKIP_RETURN_CODE 77
     ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
@@ -34,3 +38,6 @@ shearagg_workflow_test(workflow_schema schema 120 0)
 shearagg_workflow_test(workflow_e2e_ballistic e2e 400 1)
 shearagg_workflow_test(workflow_e2e_dem e2e-dem 3600 1)
 shearagg_workflow_test(workflow_resume resume 300 1)
+# The SLURM profile on a one-node SLURM started by the test (tools/slurm-local.sh: root,
+# slurm-wlm and munge from tools/setup-debian.sh slurm); its own label (ctest -L slurm).
+shearagg_workflow_test(workflow_slurm slurm 1800 1 slurm)

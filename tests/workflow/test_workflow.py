@@ -9,8 +9,11 @@ CHECK is one of
   schema   bad configs are rejected at start with a message naming the file and the key
   e2e      tiny end-to-end run with the ballistic resolver (tiny_ballistic.yaml)
   e2e-dem  the same with the Stokesian DEM for a few events (tiny_dem.yaml)
-  resume   a run interrupted twice in mid-segment (SIGINT, then SIGKILL) and restarted ends with
+  resume   a run interrupted twice in mid-segment (SIGINT, then SIGKILL) and restarted (the second
+           time with tools/dev.sh's run command, which must get past the stale lock) ends with
            exactly the result of an uninterrupted run; finished segments are not recomputed
+  slurm    tiny_slurm.yaml run locally and through the SLURM profile on a one-node SLURM
+           (tools/slurm-local.sh; root): every snapshot, table, fit and summary identical
 Exit 0 = pass, 1 = fail, 77 = skipped.
 """
 import argparse
@@ -375,6 +378,38 @@ def intermediate_at_least(work, n):
     return cond
 
 
+def compare_runs(da, db, cfg, what):
+    """Every snapshot, history, morphology table, fractal fit and summary (but the wall
+    times) of run cfg in workdir db equal to those in da; returns the snapshot count."""
+    ra, rb = (os.path.join(x, "results", cfg["run"]) for x in (da, db))
+    n = 0
+    for pop in cfg["populations"]:
+        for k in range(cfg["realizations"]):
+            chain = os.path.join(pop, f"r{k}")
+            snaps = sorted(glob.glob(os.path.join(ra, chain, "snapshots", "*.h5")))
+            check(len(snaps) == len(expected_bounds(cfg)[0]), f"{what}: {chain} has {len(snaps)} snapshots")
+            for sp in snaps:
+                other = sp.replace(ra, rb)
+                check(os.path.exists(other), f"{other} is missing")
+                check(same_data(snapshot_data(sp), snapshot_data(other)), f"{other} differs from {what}")
+            n += len(snaps)
+            tables = [os.path.join(chain, "history.csv")] + [
+                os.path.relpath(p, ra) for p in glob.glob(os.path.join(ra, chain, "morphology", "*.csv"))]
+            for rel in tables:
+                check(open(os.path.join(ra, rel)).read() == open(os.path.join(rb, rel)).read(), f"{rel} differs")
+        fa, fb = (json.load(open(os.path.join(x, pop, "fractal_fit.json"))) for x in (ra, rb))
+        fa.pop("inputs", None), fb.pop("inputs", None)
+        check(fa == fb, f"{pop}/fractal_fit.json differs from {what}")
+    sa, sb = (json.load(open(os.path.join(x, "summary.json"))) for x in (ra, rb))
+    for s in (sa, sb):
+        s.pop("wall_time_s")
+        for r in s["populations"].values():
+            r.pop("wall_time_s")
+    check(sa == sb, f"summary.json differs from {what} (apart from wall times)")
+    return n
+
+
+
 def t_resume(c):
     cfg = load_cfg("tiny_resume.yaml")
     base = c.fresh("resume")
@@ -393,9 +428,15 @@ def t_resume(c):
     run_until(c, intr, cfg, intermediate_at_least(os.path.join(rd, "work", "e0000060"), 47), signal.SIGKILL, "sigkill")
     check(not os.path.exists(os.path.join(rd, "snapshots", "e0000060.h5")), "killed segment left its output")
     done2 = {f: os.stat(f).st_mtime_ns for f in glob.glob(os.path.join(rd, "snapshots", "*.h5"))}
-    # 3) Restart after the hard kill: unlock, rerun the incomplete job.
-    c.smk(intr, cfg["_path"], ["--unlock"])
-    c.smk(intr, cfg["_path"], ["summary", "--rerun-incomplete"])
+    # 3) Restart after the hard kill with the README's run command (tools/dev.sh run without its
+    #    build): Snakemake's lock is stale and must not stop it; the incomplete job is rerun.
+    check(os.listdir(os.path.join(intr, ".snakemake", "locks")), "the hard kill left no lock to test with")
+    q = subprocess.run(["bash", os.path.join(c.src, "tools", "dev.sh"), "workflow", intr, "summary",
+                        "--configfile", cfg["_path"], "--config", f"bin_dir={c.bin}", f"python={PY}"],
+                       capture_output=True, text=True, timeout=600, env=dict(os.environ, JOBS="2"))
+    check(q.returncode == 0, f"tools/dev.sh workflow after the hard kill failed (exit {q.returncode}):\n"
+                             f"{q.stdout[-2000:]}\n{q.stderr[-4000:]}")
+    check("removing the stale Snakemake lock" in q.stdout, f"dev.sh did not report the stale lock:\n{q.stdout[-2000:]}")
     for f, m in list(done1.items()) + list(done2.items()):
         check(os.stat(f).st_mtime_ns == m, f"{f} was recomputed after the restart")
     prog = {int(os.path.basename(p)[1:8]): json.load(open(p)) for p in glob.glob(os.path.join(rd, "progress", "*.json"))}
@@ -404,32 +445,79 @@ def t_resume(c):
     check(prog[60]["resumed_from_event"] is not None and prog[60]["resumed_from_event"] >= 47,
           f"segment 40 -> 60 did not resume from its intermediate snapshot: {prog[60]['resumed_from_event']}")
     # 4) Same result as the uninterrupted run: every snapshot, table and fit.
-    rr = os.path.join(ref, "results", cfg["run"])
-    ri = os.path.join(intr, "results", cfg["run"])
-    snaps = sorted(glob.glob(os.path.join(rr, "A", "r0", "snapshots", "*.h5")))
-    check(len(snaps) == len(expected_bounds(cfg)[0]), f"uninterrupted run has {len(snaps)} snapshots")
-    for sp in snaps:
-        other = sp.replace(rr, ri)
-        check(same_data(snapshot_data(sp), snapshot_data(other)), f"{other} differs from the uninterrupted run")
-    for rel in ["A/r0/history.csv"] + [os.path.relpath(p, rr) for p in glob.glob(os.path.join(rr, "A", "r0", "morphology", "*.csv"))]:
-        check(open(os.path.join(rr, rel)).read() == open(os.path.join(ri, rel)).read(), f"{rel} differs")
-    sa, sb = (json.load(open(os.path.join(x, "summary.json"))) for x in (rr, ri))
-    for s in (sa, sb):
-        s.pop("wall_time_s")
-        for r in s["populations"].values():
-            r.pop("wall_time_s")
-    check(sa == sb, "summary.json differs from the uninterrupted run (apart from wall times)")
-    fa, fb = (json.load(open(os.path.join(x, "A", "fractal_fit.json"))) for x in (rr, ri))
-    fa.pop("inputs", None), fb.pop("inputs", None)
-    check(fa == fb, "fractal_fit.json differs from the uninterrupted run")
+    snaps = compare_runs(ref, intr, cfg, "the uninterrupted run")
     # 5) Settings that do not change results do not trigger recomputation.
     p = c.smk(intr, cfg["_path"], ["-n", "summary"], config=["keep_encounters=True", f"bin_dir={c.bin}/"])
     check(not re.search(r"^segment\s+\d+", p.stdout, re.M), f"toggling keep_encounters reruns segments:\n{p.stdout[-2000:]}")
-    print(f"  resumed run equals the uninterrupted one ({len(snaps)} snapshots, history, tables, fit, summary)")
+    print(f"  resumed run equals the uninterrupted one ({snaps} snapshots, history, tables, fit, summary)")
+
+
+# ---------------------------------------------------------------- SLURM
+def free_port_pair():
+    """Two consecutive free TCP ports (slurmctld, slurmd) on localhost."""
+    import socket
+    for _ in range(200):
+        with socket.socket() as a:
+            a.bind(("127.0.0.1", 0))
+            port = a.getsockname()[1]
+            if port > 65000:
+                continue
+            with socket.socket() as b:
+                try:
+                    b.bind(("127.0.0.1", port + 1))
+                except OSError:
+                    continue
+            return port
+    raise Fail("no two consecutive free ports")
+
+
+def t_slurm(c):
+    """tiny_slurm.yaml locally and through workflow/profiles/slurm on a one-node SLURM
+    started by tools/slurm-local.sh (root; slurm-wlm and munge): identical results."""
+    if os.geteuid() != 0:
+        raise Fail("needs root to start the one-node SLURM (tools/slurm-local.sh)")
+    cfg = load_cfg("tiny_slurm.yaml")
+    base = c.fresh("slurm")
+    local, viaslurm = os.path.join(base, "local"), os.path.join(base, "slurm")
+    script = os.path.join(c.src, "tools", "slurm-local.sh")
+    env = dict(os.environ, SHEARAGG_SLURM_DIR=os.path.join(base, "cluster"), SHEARAGG_SLURM_PORT=str(free_port_pair()))
+    env.pop("USER", None)  # the script must provide it (Snakemake 7.21 reads $USER)
+    t0 = time.time()
+    c.smk(local, cfg["_path"], timeout=1800)
+    t_local = time.time() - t0
+    p = subprocess.run(["bash", script, "start"], env=env, capture_output=True, text=True, timeout=600)
+    check(p.returncode == 0, f"slurm-local.sh start failed: {p.stdout}{p.stderr}")
+    try:
+        exports = subprocess.run(["bash", script, "env"], env=env, capture_output=True, text=True, check=True).stdout
+        for m in re.finditer(r"^export (\w+)=(.*)$", exports, re.M):
+            env[m.group(1)] = m.group(2)
+        check("SLURM_CONF" in env and "USER" in env, f"slurm-local.sh env printed {exports!r}")
+        os.makedirs(viaslurm)
+        cmd = c.smk_cmd(viaslurm, cfg["_path"], ["--profile", os.path.join(c.src, "workflow", "profiles", "slurm")])
+        t0 = time.time()
+        q = subprocess.run(cmd, capture_output=True, text=True, timeout=3600, env=env)
+        t_slurm = time.time() - t0
+        check(q.returncode == 0, f"snakemake --profile slurm failed (exit {q.returncode}):\n{q.stdout[-3000:]}\n{q.stderr[-6000:]}")
+        # The jobs did go through SLURM: one sbatch log per submitted job.
+        submitted = len(re.findall(r"has been submitted with SLURM jobid", q.stdout + q.stderr))
+        logs = glob.glob(os.path.join(viaslurm, ".snakemake", "slurm_logs", "*", "*.log"))
+        check(submitted >= 10 and len(logs) == submitted, f"{submitted} SLURM submissions, {len(logs)} SLURM logs")
+    finally:
+        p = subprocess.run(["bash", script, "stop"], env=env, capture_output=True, text=True, timeout=120)
+        if p.returncode != 0:
+            print(f"  slurm-local.sh stop: {p.stdout}{p.stderr}", file=sys.stderr)
+    n = compare_runs(local, viaslurm, cfg, "the local run")
+    listed = c.smk(local, cfg["_path"], ["--summary"]).stdout.splitlines()[1:]
+    files = [ln.split("\t")[0] for ln in listed if "\t" in ln]
+    check(len(files) > 20, f"snakemake --summary lists only {len(files)} files")
+    for f in files:
+        check(os.path.exists(os.path.join(viaslurm, f)), f"the SLURM run lacks {f}")
+    print(f"  local run {t_local:.1f} s, SLURM run {t_slurm:.1f} s ({submitted} SLURM jobs); "
+          f"{n} snapshots, histories, tables, fits and summary identical; {len(files)} outputs present")
 
 
 TESTS = {"dryrun": t_dryrun, "lint": t_lint, "schema": t_schema, "e2e": t_e2e, "e2e-dem": t_e2e_dem,
-         "resume": t_resume}
+         "resume": t_resume, "slurm": t_slurm}
 
 
 def main():

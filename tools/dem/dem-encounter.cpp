@@ -5,6 +5,7 @@
 #include "core/config.hpp"
 #include "dem/resolve.hpp"
 #include "dem/stokesian_dem.hpp"
+#include "dem/trajectory.hpp"
 #include "population/snapshot_io.hpp"
 #include "tool_main.hpp"
 
@@ -32,7 +33,9 @@ int main(int argc, char** argv) {
   app.add_option("--integrator", opt.integrator, "override dem.integrator of the config")
       ->check(CLI::IsMember({"implicit", "explicit-paper"}));
   app.add_option("--duration", opt.duration, "simulated time in units of 1/gammadot (default: E20)");
-  app.add_option("--trajectory", opt.trajectory_path, "write an extended-XYZ trajectory (m; OVITO, ParaView)");
+  app.add_option("--trajectory", opt.trajectory_path,
+                 "write a trajectory: X.xyz extended XYZ (um; OVITO, ASE), X.xdmf or X.h5 the pair X.xdmf + X.h5 "
+                 "(SI; ParaView); docs/formats.md");
   app.add_option("--stride", opt.trajectory_stride, "steps between trajectory frames")->capture_default_str();
   app.add_flag("--single", single, "single-aggregate mode: --aggregate ID alone in shear for --duration");
   app.add_option("--aggregate", aggregate, "aggregate id for --single");
@@ -46,7 +49,9 @@ int main(int argc, char** argv) {
     if (app.count("--duration") && !(std::isfinite(opt.duration) && opt.duration > 0))
       fail(ErrorKind::Usage, "--duration must be a finite positive time in units of 1/gammadot");
     opt.failure_dump_path = out + ".failed.json";
-    require_distinct_paths({config, snapshot, event}, {out, opt.trajectory_path, opt.failure_dump_path});
+    std::vector<std::string> outputs = dem::trajectory_files(opt.trajectory_path);  // Usage error: bad extension
+    outputs.insert(outputs.begin(), {out, opt.failure_dump_path});
+    require_distinct_paths({config, snapshot, event}, outputs);
     const RunConfig cfg = load_config(config);
     const Population pop = read_population(snapshot);
     if (single) {
