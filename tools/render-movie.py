@@ -6,9 +6,14 @@
 
 TRAJ is a trajectory of `dem-encounter --trajectory` (X.xdmf or X.h5: the XDMF + HDF5
 pair; X.xyz: extended XYZ; docs/formats.md "Trajectory"). The view is along the
-vorticity axis z (flow x to the right, gradient y up); every particle is a disc of its
-radius, nearer particles (larger z) drawn over farther ones and lighter; aggregate i
-blue, j orange; gammadot t on each frame. The output format follows the extension of -o:
+vorticity axis: the shear flow is u = gammadot y e_z (docs/hydro.md), so the flow
+direction z points right, the gradient y up, and the vorticity axis x into the picture
+(right-handed: the viewer looks along +x). The camera follows the centre of the
+particles in z and y (the pair drifts with the flow), with the window of the first frame
+(both aggregates at their initial separation, so the approach, the encounter and the
+departure show; what has left the window at the end has moved apart). Every particle is a
+disc of its radius, nearer ones (smaller x) drawn over farther ones and lighter;
+aggregate i blue, j orange; gammadot t on each frame. The output format follows the extension of -o:
 .mp4 (H.264 through ffmpeg), .gif (animated GIF) or .png (animated PNG); when ffmpeg is
 not installed an .mp4 request falls back to an animated GIF next to it (X.gif), with a
 message. --still writes the first frame as a PNG. Files are written to a temporary name
@@ -26,6 +31,7 @@ import numpy as np
 
 PROG = "render-movie"
 COLOURS = ("#1f77b4", "#ff7f0e")  # aggregate i, aggregate j
+H, V, D = 2, 1, 0  # screen axes: flow z to the right, gradient y up; depth: vorticity x
 
 
 class Failure(Exception):
@@ -115,39 +121,52 @@ class Renderer:
         import matplotlib.pyplot as plt
         from matplotlib.collections import EllipseCollection
         self.plt = plt
-        self.x, self.origin, self.radius = x, origin, radius
-        lo = (x[:, :, :2] - radius[None, :, None]).min(axis=(0, 1)) - 0.5
-        hi = (x[:, :, :2] + radius[None, :, None]).max(axis=(0, 1)) + 0.5
+        self.origin, self.radius = origin, radius
+        self.x = x.copy()
+        self.x[:, :, [H, V]] -= x[:, :, [H, V]].mean(axis=1, keepdims=True)  # the camera follows the centre
+        hv = self.x[0][:, [H, V]]
+        half = np.maximum(np.abs(hv).max(axis=0) + radius.max() + 1.0, 4.0)
+        lo, hi = -half, half
         span = hi - lo
-        self.fig, self.ax = plt.subplots(figsize=(size, size * max(0.35, min(1.0, span[1] / span[0])) + 0.6), dpi=dpi)
+        # The axes keep the window's aspect; about 1 inch beside and 1.2 inches above and
+        # below them go to the labels and the title.
+        aspect = max(0.25, min(1.5, span[1] / span[0]))
+        self.fig, self.ax = plt.subplots(figsize=(size, (size - 1.0) * aspect + 1.0), dpi=dpi)
         self.ax.set_xlim(lo[0], hi[0])
         self.ax.set_ylim(lo[1], hi[1])
         self.ax.set_aspect("equal")
-        self.ax.set_xlabel("x / a (flow)")
-        self.ax.set_ylabel("y / a (gradient)")
+        self.ax.set_xlabel("$(z - z_c)/a$ (flow); seen along the vorticity axis x")
+        self.ax.set_ylabel("$(y - y_c)/a$ (gradient)")
         d = 2 * radius
-        self.discs = EllipseCollection(d, d, np.zeros_like(d), units="xy", offsets=x[0][:, :2],
+        self.discs = EllipseCollection(d, d, np.zeros_like(d), units="xy", offsets=self.x[0][:, [H, V]],
                                        offset_transform=self.ax.transData, edgecolors="k", linewidths=0.4)
         self.ax.add_collection(self.discs)
         for k, name in enumerate(("i", "j")):
             if np.any(origin == k):
                 label = f"aggregate {name}" + (f" (id {ids[k]})" if ids[k] >= 0 else "")
                 self.ax.plot([], [], "o", color=COLOURS[k], markeredgecolor="k", label=label)
-        self.ax.legend(loc="upper right", fontsize=8, framealpha=0.8)
-        self.title = self.ax.set_title("")
+        # Above the axes (inside they would hide particles): legend right, time left.
+        self.ax.legend(loc="lower right", bbox_to_anchor=(1.0, 1.0), ncol=2, fontsize=8, frameon=False,
+                       borderaxespad=0.2)
+        self.title = self.ax.set_title(self.title_text(0.0), loc="left")  # sized before the layout
         self.fig.tight_layout()
-        self.zlo, self.zhi = x[:, :, 2].min(), x[:, :, 2].max()
+        self.near = -x[:, :, D]  # larger: nearer the viewer
+        self.nlo, self.nhi = self.near.min(), self.near.max()
+
+    @staticmethod
+    def title_text(t):
+        return f"$\\dot\\gamma t$ = {t:.2f}"
 
     def draw(self, k, t):
         from matplotlib.colors import to_rgb
         p = self.x[k]
-        order = np.argsort(p[:, 2])  # farthest first: nearer discs cover farther ones
-        depth = (p[order, 2] - self.zlo) / max(self.zhi - self.zlo, 1e-12)
-        base = np.array([to_rgb(COLOURS[o != 0]) for o in self.origin[order]])
+        order = np.argsort(self.near[k])  # farthest first: nearer discs cover farther ones
+        depth = (self.near[k][order] - self.nlo) / max(self.nhi - self.nlo, 1e-12)
+        base = np.array([to_rgb(COLOURS[int(o != 0)]) for o in self.origin[order]])
         shade = base * (0.55 + 0.45 * depth[:, None]) + (1 - (0.55 + 0.45 * depth[:, None])) * 0.15
-        self.discs.set_offsets(p[order, :2])
+        self.discs.set_offsets(p[order][:, [H, V]])
         self.discs.set_facecolors(np.clip(shade, 0, 1))
-        self.title.set_text(f"$\\dot\\gamma t$ = {t:.2f}   (view along the vorticity axis z)")
+        self.title.set_text(self.title_text(t))
 
 
 def atomic_target(path):
