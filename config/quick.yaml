@@ -4,7 +4,9 @@
 # (dem.rel_tol = 1e-4 instead of 1e-5: same outcomes, ~0.1 a phase error of a tumble,
 # docs/dem.md); sized to finish in well under 15 minutes on a 2-core machine.
 run: quick
-populations: [A, B]
+variants:                 # name: population model + model overrides (docs/workflow.md)
+  A: {population: A}
+  B: {population: B}
 realizations: 2
 seed_base: 20240
 events: 30

@@ -2,7 +2,9 @@
 # 1200 events per realization cover the AR sample at 600 events and the size curves'
 # time range (docs/workflow.md, "Reference run"). Segments of 50 events: 24 jobs per chain.
 run: reference
-populations: [A, B]
+variants:                 # name: population model + model overrides (docs/workflow.md)
+  A: {population: A}
+  B: {population: B}
 realizations: 3
 seed_base: 20240
 events: 1200

@@ -38,6 +38,7 @@ shearagg_workflow_test(workflow_schema schema 120 0)
 shearagg_workflow_test(workflow_e2e_ballistic e2e 400 1)
 shearagg_workflow_test(workflow_e2e_dem e2e-dem 3600 1)
 shearagg_workflow_test(workflow_resume resume 300 1)
+shearagg_workflow_test(workflow_variants variants 400 1)
 # The SLURM profile on a one-node SLURM started by the test (tools/slurm-local.sh: root,
 # slurm-wlm and munge from tools/setup-debian.sh slurm); its own label (ctest -L slurm).
 shearagg_workflow_test(workflow_slurm slurm 1800 1 slurm)

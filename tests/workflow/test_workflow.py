@@ -12,11 +12,14 @@ CHECK is one of
   resume   a run interrupted twice in mid-segment (SIGINT, then SIGKILL) and restarted (the second
            time with tools/dev.sh's run command, which must get past the stale lock) ends with
            exactly the result of an uninterrupted run; finished segments are not recomputed
+  variants tiny_variants.yaml (A, and B at 5 and 10 1/s): complete outputs for every variant, the
+           B variants share seeds and events, their times scale with 1/gammadot
   slurm    tiny_slurm.yaml run locally and through the SLURM profile on a one-node SLURM
            (tools/slurm-local.sh; root): every snapshot, table, fit and summary identical
 Exit 0 = pass, 1 = fail, 77 = skipped.
 """
 import argparse
+import csv
 import glob
 import json
 import math
@@ -132,6 +135,9 @@ BAD = {  # file -> strings the error message must contain (the file and the key)
     "bad_fractal_every.yaml": ["analysis.fractal_every", "multiple"],
     "bad_too_many_segments.yaml": ["segment_events", "recursion"],
     "bad_yaml_number.yaml": ["model.system.radius", "is not of type 'number'"],
+    "bad_variant_override.yaml": ["variants.B_slow.model.system.shear_rate", "minimum"],
+    "bad_variants_and_populations.yaml": ["populations", "either"],
+    "bad_variant_population.yaml": ["variants.C.population", "is not one of"],
 }
 
 
@@ -186,9 +192,18 @@ def expected_bounds(cfg):
     return sorted(set(range(0, ev + 1, seg)) | {ev} | set(samples)), samples
 
 
+def variant_names(cfg):
+    """The variants of a workflow config (the populations when it has no `variants`)."""
+    return list(cfg.get("variants") or cfg.get("populations", ["A", "B"]))
+
+
+def population_of(cfg, name):
+    return cfg["variants"][name]["population"] if cfg.get("variants") else name
+
+
 def check_run(c, d, cfg):
     run = os.path.join(d, "results", cfg["run"])
-    pops, nreal = cfg["populations"], cfg["realizations"]
+    pops, nreal = variant_names(cfg), cfg["realizations"]
     bounds, samples = expected_bounds(cfg)
     n0 = cfg["model"]["system"]["n0"]
     # 1. Everything declared exists, nothing is left to do.
@@ -265,12 +280,14 @@ def check_run(c, d, cfg):
             else:
                 check(not os.path.exists(os.path.join(rd, "encounters")), f"{rd}: encounters kept although off")
             cj = json.load(open(os.path.join(rd, "config.json")))
-            check(cj["population"] == pop and cj["seed"] == cfg["seed_base"] + 1000 * "AB".index(pop) + k,
+            pp = population_of(cfg, pop)
+            check(cj["population"] == pp and cj["seed"] == cfg["seed_base"] + 1000 * "AB".index(pp) + k,
                   f"{rd}/config.json: population/seed")
     # 4. Summary numbers finite and within physical bounds.
     s = json.load(open(os.path.join(run, "summary.json")))
-    check(sorted(s["populations"]) == sorted(pops), "summary populations")
-    for pop, r in s["populations"].items():
+    check(sorted(s["variants"]) == sorted(pops), "summary variants")
+    for pop, r in s["variants"].items():
+        check(r["population"] == population_of(cfg, pop), f"summary {pop}: population {r['population']}")
         def val(x, name):
             check(x is not None and math.isfinite(x), f"summary {pop}.{name} = {x} is not finite")
             return x
@@ -383,7 +400,7 @@ def compare_runs(da, db, cfg, what):
     times) of run cfg in workdir db equal to those in da; returns the snapshot count."""
     ra, rb = (os.path.join(x, "results", cfg["run"]) for x in (da, db))
     n = 0
-    for pop in cfg["populations"]:
+    for pop in variant_names(cfg):
         for k in range(cfg["realizations"]):
             chain = os.path.join(pop, f"r{k}")
             snaps = sorted(glob.glob(os.path.join(ra, chain, "snapshots", "*.h5")))
@@ -403,7 +420,7 @@ def compare_runs(da, db, cfg, what):
     sa, sb = (json.load(open(os.path.join(x, "summary.json"))) for x in (ra, rb))
     for s in (sa, sb):
         s.pop("wall_time_s")
-        for r in s["populations"].values():
+        for r in s["variants"].values():
             r.pop("wall_time_s")
     check(sa == sb, f"summary.json differs from {what} (apart from wall times)")
     return n
@@ -450,6 +467,48 @@ def t_resume(c):
     p = c.smk(intr, cfg["_path"], ["-n", "summary"], config=["keep_encounters=True", f"bin_dir={c.bin}/"])
     check(not re.search(r"^segment\s+\d+", p.stdout, re.M), f"toggling keep_encounters reruns segments:\n{p.stdout[-2000:]}")
     print(f"  resumed run equals the uninterrupted one ({snaps} snapshots, history, tables, fit, summary)")
+
+
+# ---------------------------------------------------------------- variants
+def t_variants(c):
+    """tiny_variants.yaml: A, and B at 5 and 10 1/s. Every output as in e2e, for every
+    variant; the two B variants share their seed, and with the ballistic resolver (geometry
+    only) the same random streams give the same events in gammadot t: the histories agree
+    event by event, and the times in s differ by the ratio of the shear rates."""
+    d = c.fresh("variants")
+    cfg = load_cfg("tiny_variants.yaml")
+    t0 = time.time()
+    c.smk(d, cfg["_path"])
+    print(f"  tiny variants run: {time.time() - t0:.1f} s")
+    check_run(c, d, cfg)
+    run = os.path.join(d, "results", cfg["run"])
+    conf = {v: json.load(open(os.path.join(run, v, "r0", "config.json"))) for v in variant_names(cfg)}
+    check(conf["B_5"]["system"]["shear_rate"] == 5.0 and conf["B_10"]["system"]["shear_rate"] == 10.0,
+          "the override did not reach the run configuration")
+    check(conf["B_5"]["seed"] == conf["B_10"]["seed"] != conf["A"]["seed"], "seeds of the variants")
+    b5, b10 = conf["B_5"], conf["B_10"]
+    b5["system"].pop("shear_rate"), b10["system"].pop("shear_rate")
+    check(b5 == b10, "the B variants' configurations differ in more than the shear rate")
+    h = {v: D_read_history(os.path.join(run, v, "r0", "history.csv")) for v in ("B_5", "B_10")}
+    check(h["B_5"]["outcome"] == h["B_10"]["outcome"] and h["B_5"]["n_aggregates"] == h["B_10"]["n_aggregates"],
+          "the B variants' event sequences differ")
+    # Same draws, rates proportional to gammadot: equal gammadot t, time in s in the ratio 2.
+    # The sums of ~60 waiting times are rounded in another order: 1e-12 relative.
+    for col, ratio in (("gammadot_t", 1.0), ("time_s", 2.0)):
+        a5, a10 = np.array(h["B_5"][col], float), np.array(h["B_10"][col], float)
+        check(np.allclose(a5, ratio * a10, rtol=1e-12, atol=0), f"{col}: B_5 is not {ratio} x B_10")
+    s = json.load(open(os.path.join(run, "summary.json")))
+    check({v: r["population"] for v, r in s["variants"].items()} == {"A": "A", "B_5": "B", "B_10": "B"},
+          "summary: variants and their populations")
+    html = open(os.path.join(run, "report.html"), encoding="utf-8").read()
+    check(all(f"<td>{v}</td>" in html for v in variant_names(cfg)), "report.html does not list every variant")
+    print("  3 variants: outputs complete; B at 5 and 10 1/s: same events, time scaled by 2")
+
+
+def D_read_history(path):
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    return {k: [r[k] for r in rows] for k in rows[0]}
 
 
 # ---------------------------------------------------------------- SLURM
@@ -517,7 +576,7 @@ def t_slurm(c):
 
 
 TESTS = {"dryrun": t_dryrun, "lint": t_lint, "schema": t_schema, "e2e": t_e2e, "e2e-dem": t_e2e_dem,
-         "resume": t_resume, "slurm": t_slurm}
+         "resume": t_resume, "slurm": t_slurm, "variants": t_variants}
 
 
 def main():

@@ -39,12 +39,31 @@ def _config_error(key, message):
     )
 
 
+def _deep_merge(base, over):
+    """base with the keys of over replacing its own, dictionaries merged key by key."""
+    out = copy.deepcopy(base)
+    for key, value in over.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = _deep_merge(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
 def _check_config():
     """Validate config against workflow.schema.yaml (which $refs the tools' config.schema.json).
 
     A first pass with jsonschema directly gives one clear message naming the key; then
     snakemake.utils.validate validates again and fills in the schema defaults."""
     import jsonschema
+
+    if "variants" in config and "populations" in config:
+        _config_error("populations", "give either 'populations' or 'variants' (a variant names its population)")
+    for name, v in (config.get("variants") or {}).items():
+        over = v.get("model") if isinstance(v, dict) else None
+        for key in ("population", "seed", "config_version"):
+            if isinstance(over, dict) and key in over:
+                _config_error(f"variants.{name}.model.{key}", "not allowed in a variant's model overrides")
 
     model = config.get("model")
     if isinstance(model, dict):
@@ -75,6 +94,17 @@ def _check_config():
         _fill_defaults(json.load(f), config["model"])
     config["model"].pop("population", None)
     config["model"].pop("seed", None)
+    # Every variant's run configuration (model + overrides) is a valid document of the
+    # tools' schema; the message names the variant's key.
+    with open(RUN_SCHEMA, encoding="utf-8") as f:
+        run_validator = jsonschema.Draft7Validator(json.load(f))
+    for name, v in (config.get("variants") or {}).items():
+        doc = _deep_merge(config["model"], v.get("model", {}))
+        doc.update(population=v["population"], seed=0)
+        error = jsonschema.exceptions.best_match(run_validator.iter_errors(doc))
+        if error is not None:
+            key = ".".join(str(p) for p in error.absolute_path)
+            _config_error(f"variants.{name}.model.{key}", error.message)
 
 
 def _fill_defaults(schema, instance):
@@ -89,7 +119,14 @@ _check_config()
 
 RUN = config["run"]
 RUN_DIR = os.path.join(config["results_dir"], RUN)
-POPS = list(config["populations"])
+# The variants of the study (docs/workflow.md): name -> population and model overrides.
+# Without `variants`, one per population, named after it. POPS are their names (the
+# {population} wildcard and the folder <run>/<name>/ of each).
+if config.get("variants"):
+    VARIANTS = {n: {"population": v["population"], "model": v.get("model", {})} for n, v in config["variants"].items()}
+else:
+    VARIANTS = {p: {"population": p, "model": {}} for p in config["populations"]}
+POPS = list(VARIANTS)
 NREAL = int(config["realizations"])
 REALS = list(range(NREAL))
 EVENTS = int(config["events"])
@@ -131,11 +168,15 @@ def seed_of(pop, k):
     return int(config["seed_base"]) + 1000 * ["A", "B"].index(pop) + int(k)
 
 
-def run_config_doc(pop, k):
-    """The run configuration of one (population, realization): model + population + seed."""
-    doc = copy.deepcopy(config["model"])
-    doc["population"] = pop
-    doc["seed"] = seed_of(pop, k)
+def run_config_doc(variant, k):
+    """The run configuration of one (variant, realization): model with the variant's
+    overrides, its population, and the seed of that population's realization k."""
+    if variant not in VARIANTS:
+        raise WorkflowError(f"'{variant}' is not a variant of run '{RUN}' (variants: {', '.join(POPS)})")
+    v = VARIANTS[variant]
+    doc = _deep_merge(config["model"], v["model"])
+    doc["population"] = v["population"]
+    doc["seed"] = seed_of(v["population"], k)
     return doc
 
 

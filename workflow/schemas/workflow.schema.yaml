@@ -34,7 +34,34 @@ properties:
     minItems: 1
     uniqueItems: true
     default: [A, B]
-    description: Populations to simulate (A = central forces, B = with bond springs).
+    description: >
+      Populations to simulate (A = central forces, B = with bond springs): shorthand for one
+      variant per population, named after it, without model overrides. Not together with
+      `variants`.
+  variants:
+    type: object
+    minProperties: 1
+    propertyNames:
+      pattern: "^[A-Za-z][A-Za-z0-9_-]*$"
+      not: {enum: [figures, logs]}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [population]
+      properties:
+        population: {type: string, enum: [A, B]}
+        model:
+          type: object
+          description: >
+            Overrides of the run configuration (`model`) for this variant, merged key by
+            key over it (e.g. {system: {shear_rate: 5}}); validated as part of the merged
+            document against workflow/schemas/config.schema.json.
+    description: >
+      Named variants of the study, each a population model plus model overrides (e.g. B
+      at three shear rates); outputs go to <run>/<variant>/, every figure shows every
+      variant, summary.json and the report are keyed by variant. Realization k of a
+      variant of population p has the seed seed_base + 1000 p + k: variants of one
+      population share their seeds (the same random streams). Default: `populations`.
   realizations:
     type: integer
     minimum: 1

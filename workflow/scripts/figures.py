@@ -24,9 +24,24 @@ import wfdata as D  # noqa: E402
 from wfutil import WorkflowScriptError, atomic_path, read_json, read_snapshot  # noqa: E402
 
 PROG = "figures"
-COLORS = {"A": "#1f5fa8", "B": "#d0621b"}
-LABELS = {"A": "A: central forces", "B": "B: with bond springs"}
-MARKERS = {"A": "o", "B": "s"}
+
+class _Style(dict):
+    """Colour, label or marker of a variant: the populations' own for the variants named A and
+    B, then a fixed palette in the order of first use (the variants' sorted names)."""
+
+    def __init__(self, fixed, cycle):
+        super().__init__(fixed)
+        self.cycle = cycle
+
+    def __missing__(self, name):
+        value = self.cycle[sum(k not in ("A", "B") for k in self) % len(self.cycle)] if self.cycle else name
+        self[name] = value
+        return value
+
+
+COLORS = _Style({"A": "#1f5fa8", "B": "#d0621b"}, ["#2a9d4b", "#8e44ad", "#c0392b", "#16a3b8", "#7f6a00", "#555555"])
+LABELS = _Style({"A": "A: central forces", "B": "B: with bond springs"}, None)
+MARKERS = _Style({"A": "o", "B": "s"}, ["^", "D", "v", "P", "X", "*"])
 plt.rcParams.update({"font.size": 9, "axes.grid": True, "grid.alpha": 0.3, "figure.dpi": 100})
 
 
@@ -233,6 +248,8 @@ def fig7(a):
     centres = 0.5 * (edges[:-1] + edges[1:])
     fig, ax = plt.subplots(figsize=(5.5, 3.8))
     w = a.ar_bin_width
+    nv = len(morph)
+    bw = 0.8 * w / max(nv, 2)  # the variants' bars side by side within a bin (two: 0.4 w each)
     for i, pop in enumerate(sorted(morph)):
         per = []
         n = 0
@@ -244,8 +261,8 @@ def fig7(a):
         per = np.array(per)
         mean = np.nanmean(per, axis=0) if n else np.zeros(len(centres))
         err = D.sd(per)
-        shift = (i - 0.5) * 0.4 * w
-        ax.bar(centres + shift, mean, width=0.4 * w, color=COLORS[pop], alpha=0.8,
+        shift = (i - 0.5 * (max(nv, 2) - 1)) * bw
+        ax.bar(centres + shift, mean, width=bw, color=COLORS[pop], alpha=0.8,
                label=f"{LABELS[pop]} ({n} aggregates)")
         show = mean > 0  # no bar, no error bar; the lower bar stops at 0 (a fraction)
         lo = np.minimum(np.nan_to_num(err), mean)

@@ -105,7 +105,7 @@ def main():
     s = read_json(a.summary)
     with open(a.workflow_config, encoding="utf-8") as f:
         wf_config = f.read()
-    pops = s["populations"]
+    pops = s["variants"]
     parts = []
     # headline numbers
     rows = []
@@ -123,7 +123,7 @@ def main():
                      f"{fmt(fr['k_f'], '.3f')} {fmt(fr['ci95_over_aggregates']['k_f'], '.3f')}",
                      bins, f"{fmt(ar.get('mode'), '.3g')} / {fmt(ar.get('fraction_above_threshold'), '.3f')}",
                      fmt(r["wall_time_s"]["mean_per_realization"], ".1f")])
-    head = ["pop.", "real.", "events", "final γ̇t", "final <P>", "final d32/a", "mono+dimer fraction",
+    head = ["variant", "real.", "events", "final γ̇t", "final <P>", "final d32/a", "mono+dimer fraction",
             "d_f [95% CI]", "k_f [95% CI]", "largest size bins", "AR mode / fraction > threshold",
             "wall s / realization"]
     hrow = "".join(f"<th>{esc(c)}</th>" for c in head)
@@ -151,7 +151,7 @@ def main():
                      f"{sum(r['dem_wall_s'] for r in recs):.1f}", f"{recs[-1]['gammadot_t']:.5g}",
                      recs[-1]["largest_P"], recs[-1]["n_doublings"]])
     parts.append("<h2>Realizations: seeds and wall times</h2>" + table(
-        ["pop.", "k", "seed", "events", "segments", "wall s", "DEM wall s", "final γ̇t", "largest P", "doublings"],
+        ["variant", "k", "seed", "events", "segments", "wall s", "DEM wall s", "final γ̇t", "largest P", "doublings"],
         rows))
     wt = s["wall_time_s"]
     parts.append(f"<p>Sum of the segment jobs' wall times: {wt['sum_of_segment_jobs']:.1f} s; from the first "
@@ -165,18 +165,23 @@ def main():
                              "" if r["resumed_from_event"] is None else r["resumed_from_event"],
                              ", ".join(f"{o} {n}" for o, n in sorted(r["outcomes"].items())), r["finished"]])
     parts.append("<details><summary>Every segment</summary>" + table(
-        ["pop.", "k", "events", "γ̇t", "largest P", "N_a", "wall s", "resumed at", "outcomes", "finished"],
+        ["variant", "k", "events", "γ̇t", "largest P", "N_a", "wall s", "resumed at", "outcomes", "finished"],
         seg_rows) + "</details>")
     # configuration and versions
     parts.append("<h2>Configuration</h2><p>Workflow configuration (defaults filled in):</p>"
                  f"<pre>{esc(wf_config)}</pre>")
-    for p in sorted(a.run_configs)[:1] + sorted(a.run_configs)[-1:] if len(a.run_configs) > 1 else a.run_configs:
+    # The first realization's configuration of every variant (the others differ in the seed only).
+    firsts = {}
+    for p in sorted(a.run_configs):
+        firsts.setdefault(os.path.dirname(os.path.dirname(p)), p)
+    for p in sorted(firsts.values()):
         with open(p, encoding="utf-8") as f:
             doc = json.load(f)
         parts.append(f"<details><summary>Run configuration {esc(p)}</summary>"
                      f"<pre>{esc(json.dumps(doc, indent=2, sort_keys=True))}</pre></details>")
-    parts.append("<p>Every run configuration is <code>&lt;pop&gt;/r&lt;k&gt;/config.json</code>; they differ only "
-                 "in population and seed (seed = seed_base + 1000 p + k).</p>")
+    parts.append("<p>Every run configuration is <code>&lt;variant&gt;/r&lt;k&gt;/config.json</code>; they differ "
+                 "in population, the variant's model overrides and the seed (seed = seed_base + 1000 p + k for "
+                 "realization k of population p: variants of one population share their seeds).</p>")
     parts.append("<h2>Versions</h2>" + table(["component", "version", "path"], versions(a.bin_dir, a.snakemake_version)))
     now = datetime.now(timezone.utc).isoformat(timespec="seconds")
     css = ("body{font-family:sans-serif;max-width:1100px;margin:auto;padding:1em;color:#222}"

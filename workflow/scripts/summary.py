@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""Headline numbers of a run per population (results/<run>/summary.json).
+"""Headline numbers of a run per variant (results/<run>/summary.json, key "variants"; a
+variant is a population with model overrides, by default one per population named A, B).
 
-Per population: final <P>, d32 and monomer + dimer number fraction (mean and sample sd over
+Per variant: its population, final <P>, d32 and monomer + dimer number fraction (mean and sample sd over
 realizations), d_f and k_f of E28 with their 95 % bootstrap intervals, mean <n_c> and <theta>
 in the largest size bins (2^m <= P < 2^(m+1)) of the final snapshots, mode of the AR
 distribution (P >= ar_min_size, at ar_event) and the fraction above ar_threshold, events
@@ -79,18 +80,19 @@ def main():
     for p in a.progress:
         prog.setdefault(D.run_of(p), []).append(read_json(p))
 
-    out = {"format": "shearagg-run-summary", "format_version": 1, "run": a.run,
+    out = {"format": "shearagg-run-summary", "format_version": 2, "run": a.run,
            "notes": {"sd": "sample standard deviation over realizations (ddof = 1); null for one realization",
                      "d32": "Sauter diameter E27 from the outer radii",
                      "fractal": "E28 fitted by fit-fractal; 95 % percentile-bootstrap intervals",
                      "size_bins": "final snapshots, all realizations pooled, bins 2^m <= P < 2^(m+1), largest first",
                      "wall_time_s": "sum of the segment jobs' wall times of each realization (this machine)"},
-           "populations": {}}
+           "variants": {}}
     for pop in sorted(hists):
         ks = sorted(hists[pop])
         last = {k: {c: hists[pop][k][c][-1] for c in hists[pop][k]} for k in ks}
         radius = float(snaps[(pop, ks[0])]["attrs"]["radius"])
         res = {
+            "population": str(snaps[(pop, ks[0])]["attrs"]["population"]),
             "realizations": len(ks),
             "seeds": [int(snaps[(pop, k)]["attrs"]["seed"]) for k in ks],
             "events_simulated": [int(snaps[(pop, k)]["attrs"]["next_event"]) for k in ks],
@@ -153,7 +155,7 @@ def main():
                               "dem_s_per_realization": [sum(r["dem_wall_s"] for r in prog.get((pop, k), []))
                                                         for k in ks],
                               "segments_per_realization": [len(prog.get((pop, k), [])) for k in ks]}
-        out["populations"][pop] = res
+        out["variants"][pop] = res
     allrecs = [r for recs in prog.values() for r in recs]
     out["wall_time_s"] = {
         "sum_of_segment_jobs": sum(r["wall_s"] for r in allrecs),

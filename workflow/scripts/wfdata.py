@@ -7,12 +7,13 @@ import numpy as np
 
 from wfutil import WorkflowScriptError
 
-RUN_RE = re.compile(r"(?:^|/)(?P<pop>[AB])/r(?P<k>\d+)/")
+# <variant>/r<k>/ (a variant is named like a population, A or B, or as the config names it)
+RUN_RE = re.compile(r"(?:^|/)(?P<pop>[A-Za-z][A-Za-z0-9_-]*)/r(?P<k>\d+)/")
 EVENT_RE = re.compile(r"e(?P<n>\d{7})(?:\.csv|\.stats\.json|\.h5|\.json)$")
 
 
 def run_of(path):
-    """(population, realization index) from a path .../<pop>/r<k>/..."""
+    """(variant, realization index) from a path .../<variant>/r<k>/..."""
     m = RUN_RE.search(path.replace("\\", "/"))
     if not m:
         raise WorkflowScriptError(f"{path}: cannot tell population and realization from the path (.../<pop>/r<k>/...)")
