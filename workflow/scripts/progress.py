@@ -3,7 +3,7 @@
 largest aggregate, segments done and wall time, plus the segment that is running now.
 
 Usage: /usr/bin/python3 workflow/scripts/progress.py results/quick   (repeat, or use `watch -n 10 ...`)
-Reads only finished segment records (<pop>/r<k>/progress/*.json) and the running segments'
+Reads only finished segment records (<variant>/r<k>/progress/*.json) and the running segments'
 logs (logs/segment/*.log), so it is safe to call while the workflow runs.
 """
 import glob
@@ -27,7 +27,9 @@ def main(argv):
         return 2
     run_dir = argv[1]
     rows = []
-    for rd in sorted(glob.glob(os.path.join(run_dir, "[AB]", "r*"))):
+    # every <variant>/r<k>/ chain folder (one with a config.json)
+    chains = glob.glob(os.path.join(run_dir, "*", "r*", "config.json"))
+    for rd in sorted(os.path.dirname(c) for c in chains):
         pop, real = rd.split(os.sep)[-2], rd.split(os.sep)[-1]
         recs = []
         for p in glob.glob(os.path.join(rd, "progress", "e*.json")):
@@ -46,15 +48,16 @@ def main(argv):
     if not rows:
         print(f"{run_dir}: no realization started yet")
         return 0
-    print(f"{'pop':3} {'real':4} {'events':>13} {'gammadot*t':>11} {'t (s)':>9} {'largest P':>9} "
+    w = max([7] + [len(r[0]) for r in rows])
+    print(f"{'variant':{w}} {'real':4} {'events':>13} {'gammadot*t':>11} {'t (s)':>9} {'largest P':>9} "
           f"{'N_a':>5} {'<P>':>6} {'segments':>8} {'wall (s)':>9}")
     for pop, real, last, nseg, wall, running in rows:
         if last:
-            print(f"{pop:3} {real:4} {last['end']:>6}/{last['total_events']:<6} {last['gammadot_t']:>11.5g} "
+            print(f"{pop:{w}} {real:4} {last['end']:>6}/{last['total_events']:<6} {last['gammadot_t']:>11.5g} "
                   f"{last['time_s']:>9.4g} {last['largest_P']:>9} {last['n_aggregates']:>5} {last['mean_P']:>6.3g} "
                   f"{nseg:>8} {wall:>9.1f}")
         else:
-            print(f"{pop:3} {real:4} {'0':>6}/{'?':<6} (no segment finished yet)")
+            print(f"{pop:{w}} {real:4} {'0':>6}/{'?':<6} (no segment finished yet)")
         if running:
             print(f"         running: {running}")
     return 0
