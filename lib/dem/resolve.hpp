@@ -12,7 +12,7 @@ struct ResolveOptions {
   std::string model;            // overrides cfg.dem.model when not empty
   std::string integrator;       // overrides cfg.dem.integrator when not empty
   bool quiet = true;            // no progress on stderr
-  std::string trajectory_path;  // extended XYZ trajectory (stokesian model), empty: none
+  std::string trajectory_path;  // trajectory (stokesian model; .xyz or .xdmf/.h5, dem/trajectory.hpp), empty: none
   int trajectory_stride = 100;
   std::string failure_dump_path;  // JSON dump of the last state on numerical failure
   double duration = -1;           // override of the E20 duration (1/gammadot); < 0: E20

@@ -49,7 +49,7 @@ struct DemSettings {
   double rigid_reshape_tol = 0.005;               // sanity bound on the gap of any pair (units of a): runaway overlap
   bool quiet = true;
   double progress_seconds = 2.0;        // stderr progress interval (wall time)
-  std::string trajectory_path;          // extended XYZ (OVITO/ParaView) if not empty
+  std::string trajectory_path;          // .xyz or .xdmf/.h5 (dem/trajectory.hpp) if not empty
   int trajectory_stride = 100;          // steps between frames
   std::string failure_dump_path;        // JSON dump of the last state on numerical failure
   static DemSettings from_config(const RunConfig& cfg);
