@@ -56,7 +56,7 @@ void FlexibleState::accept(const std::vector<Vec3>& xn, const std::vector<Vec3>&
 }
 
 void FlexibleState::write_frame() {
-  if (traj) traj->frame(t, rep.steps, x, contacts.size());
+  if (traj) traj->frame(t, rep.steps, x, contacts);
 }
 
 void FlexibleState::numerical(const std::string& what) {
@@ -94,6 +94,7 @@ DemReport run_flexible(FlexibleState& st, FlexibleIntegrator& integrator, double
   st.write_frame();
   try {
     while (st.t < duration * (1 - 1e-14)) {
+      const std::int64_t steps_before = st.rep.steps;  // a frame only after an accepted step
       if (st.rep.steps + st.rep.rejected >= st.s.max_steps)
         st.numerical("more than dem.max_steps = " + std::to_string(st.s.max_steps) + " steps");
       h = integrator.attempt(h, duration);
@@ -103,7 +104,8 @@ DemReport run_flexible(FlexibleState& st, FlexibleIntegrator& integrator, double
                      duration, 100 * st.t / duration, static_cast<long long>(st.rep.steps),
                      static_cast<long long>(st.rep.rejected), st.contacts.size());
       }
-      if (st.traj && st.rep.steps % std::max(1, st.s.trajectory_stride) == 0) st.write_frame();
+      if (st.traj && st.rep.steps != steps_before && st.rep.steps % std::max(1, st.s.trajectory_stride) == 0)
+        st.write_frame();
     }
   } catch (const Error& e) {
     // Failures detected inside lib/hydro or lib/contact get the same diagnostic dump.

@@ -70,7 +70,9 @@ DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, 
     fail(ErrorKind::Usage, "unknown integrator '" + s.integrator + "' (implicit, explicit-paper, rigid)");
   const auto wall0 = Clock::now();
   std::unique_ptr<TrajectoryWriter> traj;
-  if (!s.trajectory_path.empty()) traj = std::make_unique<TrajectoryWriter>(s.trajectory_path, cfg.units(), sys.origin);
+  if (!s.trajectory_path.empty())
+    traj = std::make_unique<TrajectoryWriter>(s.trajectory_path, cfg.units(), sys.origin,
+                                              std::array<std::int64_t, 2>{sys.id_i, sys.id_j});
   DemReport rep;
   if (s.integrator == "rigid") {
     // Rigid clusters while the yield monitor allows; a flexible window (the implicit

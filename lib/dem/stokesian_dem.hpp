@@ -51,7 +51,7 @@ struct DemSettings {
   // Output and diagnostics (set by the caller, e.g. dem-encounter's options).
   bool quiet = true;
   double progress_seconds = 2.0;        // stderr progress interval (wall time)
-  std::string trajectory_path;          // extended XYZ (OVITO/ParaView) if not empty
+  std::string trajectory_path;          // .xyz or .xdmf/.h5 (dem/trajectory.hpp) if not empty
   int trajectory_stride = 100;          // steps between frames
   std::string failure_dump_path;        // JSON dump of the last state on numerical failure
 
