@@ -53,6 +53,7 @@ void FlexibleState::accept(const std::vector<Vec3>& xn, const std::vector<Vec3>&
       if (!run_in && gap < kRunInGap && !contacts.contains(a, b)) run_in = true;
     }
   if (run_in) ++rep.steps_in_run_in;
+  run_in_ = run_in;
 }
 
 void FlexibleState::write_frame() {

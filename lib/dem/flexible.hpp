@@ -56,9 +56,11 @@ struct FlexibleState {
   static constexpr double kRunInGap = 0.05;     // units of a
   static constexpr double kYieldWindow = 0.05;  // 1/gammadot (~10 relaxation times of k_t)
   bool in_yield_relaxation() const { return t - last_yield_t_ < kYieldWindow; }
+  bool in_run_in() const { return run_in_; }  // at the last accepted state
 
  private:
   double last_yield_t_ = -1e300;
+  bool run_in_ = false;
 };
 
 class FlexibleIntegrator {

@@ -238,7 +238,9 @@ double ImplicitRos2::error_norm(const VecX& err, const VecX& err_raw, int* which
       *which = w;
     }
   };
-  const double tol = st_.in_yield_relaxation() ? st_.s.tol * st_.s.yield_tol_factor : st_.s.tol;
+  double tol = st_.s.tol;
+  if (st_.in_yield_relaxation()) tol *= st_.s.yield_tol_factor;
+  if (st_.in_run_in()) tol *= st_.s.run_in_tol_factor;
   for (int b = 0; b < st_.n; ++b) {
     take(err.segment<3>(6 * b).norm() / tol, 0);
     if (st_.model.springs) take(err.segment<3>(6 * b + 3).norm() / tol, 1);

@@ -45,6 +45,8 @@ struct DemSettings {
   // Implicit integrator, experimental (docs/dem.md "Cost of restructuring"): the local
   // error tolerance is multiplied by this within 0.05/gammadot after a spring yield.
   double yield_tol_factor = 1.0;
+  // ... and by this while a pair not in contact is closer than 0.05 a (a contact run-in).
+  double run_in_tol_factor = 1.0;
   // dem.integrator = "rigid": a body takes the shape of its quasi-static deformation
   // when that exceeds this somewhere (units of a; docs/dem.md "Rigid clusters").
   double rigid_reshape_tol = 0.005;

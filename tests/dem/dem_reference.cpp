@@ -1,7 +1,7 @@
 // Writes and checks the stored DEM results of tests/data/dem (reference_cases.hpp).
 //   dem_reference golden    OUTDIR [filter]   default integrator and settings (regression)
 //   dem_reference yardstick OUTDIR [filter]   tol 1e-6, far field rebuilt at every evaluation
-//   dem_reference compare   DIR [integrator|-] [tol|-] [far_field_refresh|-] [filter] [coupling|-] [yield_tol_factor]
+//   dem_reference compare   DIR [integrator|-] [tol|-] [far_field_refresh|-] [filter] [coupling|-] [yield_tol_factor] [run_in_tol_factor]
 //   dem_reference yardstick-from-snapshot OUTDIR SNAPSHOT AGGREGATE_ID DURATION NAME
 //       the yardstick of a population aggregate meeting a monomer (the bench's placement,
 //       bench_dem_population), over DURATION (1/gammadot): for cases that need a real
@@ -98,6 +98,7 @@ int main(int argc, char** argv) {
       const std::string filter = argc > 6 ? argv[6] : "";
       if (argc > 7 && std::string(argv[7]) != "-") o.coupling = argv[7];
       o.yield_tol_factor = arg_or(argc, argv, 8, 1.0);
+      o.run_in_tol_factor = arg_or(argc, argv, 9, 1.0);
       std::printf("| case | N | stored steps | steps (rejected) | wall (s) | same graph | bonds | max final \\|dx\\| (a) | notes |\n");
       std::printf("|---|---|---|---|---|---|---|---|---|\n");
       std::vector<fs::path> files;

@@ -170,6 +170,7 @@ struct RunOverrides {
   double far_field_refresh = -1; // < 0: the configuration's default
   std::string coupling;          // hydrodynamics.far_field_coupling; empty: the default
   double yield_tol_factor = 1.0; // DemSettings::yield_tol_factor
+  double run_in_tol_factor = 1.0; // DemSettings::run_in_tol_factor
 };
 
 inline StoredResult run_case(const ReferenceCase& c, const RunOverrides& o, dem::DemReport* rep_out = nullptr,
@@ -181,6 +182,7 @@ inline StoredResult run_case(const ReferenceCase& c, const RunOverrides& o, dem:
   if (!o.integrator.empty()) s.integrator = o.integrator;
   if (o.tol > 0) s.tol = o.tol;
   s.yield_tol_factor = o.yield_tol_factor;
+  s.run_in_tol_factor = o.run_in_tol_factor;
   auto sys = make_system(c.xi, c.xj, cfg.springs_enabled());
   const dem::DemReport rep = dem::simulate(sys, c.duration, cfg, s);
   if (rep_out) *rep_out = rep;
