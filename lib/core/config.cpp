@@ -4,6 +4,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/json_text.hpp"
 #include "core/schema.hpp"
 #include "core/schema_text.hpp"  // generated: kConfigSchemaText
 
@@ -66,13 +67,7 @@ RunConfig parse_config(json doc, const std::string& source) {
 
 RunConfig load_config(const std::string& path) {
   std::string text = read_text_file(path);
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    fail(ErrorKind::Config, path + ": not valid JSON: " + e.what());
-  }
-  return parse_config(std::move(doc), path);
+  return parse_config(parse_json_text(text, path, ErrorKind::Config), path);
 }
 
 }  // namespace shearagg

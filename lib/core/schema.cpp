@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/json_text.hpp"
 
 namespace shearagg {
 
@@ -44,8 +45,11 @@ void check(json& v, const json& schema, const std::string& key, const std::strin
       for (const auto& t : types) ok = ok || has_type(v, t.get<std::string>());
     if (!ok) err("expected " + type_list(types) + ", got " + v.dump());
     // Normalise integral floats to integers so later reads see an integer.
+    // The range is checked before the conversion (a cast of 1e30 is undefined behaviour).
     if (!v.is_number_integer() && v.is_number() && types.is_string() && types == "integer")
-      v = static_cast<std::int64_t>(v.get<double>());
+      v = json_to_int64(v, source, key.empty() ? "<root>" : key, ErrorKind::Config);
+    if (v.is_number_unsigned() && types.is_string() && types == "integer")
+      v = json_to_int64(v, source, key.empty() ? "<root>" : key, ErrorKind::Config);
   }
   if (v.is_number()) {
     double x = v.get<double>();

@@ -2,6 +2,7 @@
 // dynamics motion out (JSON). See docs/hydro.md ("stokes-probe") for the format.
 #pragma once
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace shearagg::hydro {
 
@@ -9,7 +10,8 @@ namespace shearagg::hydro {
 // "groups" [[i,j,...],...] (optional rigid groups), "forces", "torques" [[..],...]
 // (optional, per particle, default 0), "shear_rate" (default 1), "params" (optional
 // HydroParams fields: radius, viscosity, lubrication_cutoff, lubrication_full_gap,
-// lubrication_range, min_gap). Throws Error(Input) naming the offending key.
-nlohmann::json run_probe(const nlohmann::json& in);
+// lubrication_range, min_gap). Unknown keys are errors. Throws Error(Input)
+// "source: key 'k': ..." naming the offending key (or Error(Numerical) from the solve).
+nlohmann::json run_probe(const nlohmann::json& in, const std::string& source = "stokes-probe input");
 
 }  // namespace shearagg::hydro

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/atomic_file.hpp"
+#include "core/json_text.hpp"
 #include "hydro/probe.hpp"
 #include "tool_main.hpp"
 
@@ -26,13 +27,9 @@ int main(int argc, char** argv) {
     } else {
       text = shearagg::read_text_file(input);
     }
-    nlohmann::json in;
-    try {
-      in = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
-      shearagg::fail(shearagg::ErrorKind::Input, "cannot parse " + (input == "-" ? std::string("stdin") : input) + ": " + e.what());
-    }
-    const std::string out = shearagg::hydro::run_probe(in).dump(2) + "\n";
+    const std::string source = input == "-" ? std::string("<stdin>") : input;
+    const nlohmann::json in = shearagg::parse_json_text(text, source, shearagg::ErrorKind::Input);
+    const std::string out = shearagg::hydro::run_probe(in, source).dump(2) + "\n";
     if (output == "-") {
       std::cout << out;
     } else {
