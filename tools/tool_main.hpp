@@ -5,6 +5,7 @@
 //   6 inputs that do not belong together, 7 cannot write output, 10 internal error.
 #pragma once
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <functional>
 #include <iostream>
 #include <string>
@@ -19,6 +20,10 @@ inline void add_standard_flags(CLI::App& app) {
 }
 
 inline int run_tool(CLI::App& app, const std::string& name, int argc, char** argv, const std::function<void()>& body) {
+  // Beyond a file-size limit (ulimit -f) the kernel sends SIGXFSZ, which kills the
+  // process before any check can run; ignored, the write fails with EFBIG and the
+  // writers report it (exit 7, no file under the final name).
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -42,7 +42,8 @@ void write_text_atomically(const std::string& path, const std::string& text) {
     if (!out) fail(ErrorKind::Io, "cannot open " + tmp + " for writing");
     out << text;
     out.flush();
-    if (!out) fail(ErrorKind::Io, "error while writing " + tmp);
+    out.close();  // a failed close (full disk, file-size limit) sets failbit too
+    if (!out) fail(ErrorKind::Io, "cannot write " + tmp + " (disk full or file-size limit?)");
   });
 }
 

@@ -17,20 +17,49 @@ DemSettings settings_for(const RunConfig& cfg, const ResolveOptions& opt) {
   return s;
 }
 
+double capped_encounter_duration(const Event& ev, double n_rot, bool* capped) {
+  const double d = encounter_duration(ev, n_rot);
+  *capped = !(d <= kMaxEncounterDuration);
+  return *capped ? kMaxEncounterDuration : d;
+}
+
+void strip_wall_time(EncounterResult& res) {
+  if (res.diagnostics.is_object() && res.diagnostics.contains("wall_seconds")) {
+    if (res.diagnostics["wall_seconds"].is_number()) res.wall_seconds = res.diagnostics["wall_seconds"].get<double>();
+    res.diagnostics.erase("wall_seconds");
+  }
+}
+
 EncounterResult resolve_encounter(const Population& pop, const Event& ev, const RunConfig& cfg,
                                   const ResolveOptions& opt) {
   if (ev.snapshot_digest != mc::population_digest(pop))
-    fail(ErrorKind::Mismatch, "the event was not drawn from this snapshot (digest differs)");
+    fail(ErrorKind::Mismatch, "event " + std::to_string(ev.event_index) +
+                                  ": snapshot_digest: the event was not drawn from this snapshot (digest " +
+                                  ev.snapshot_digest + ", the snapshot's is " + mc::population_digest(pop) + ")");
   if (ev.config_digest != cfg.digest)
-    fail(ErrorKind::Mismatch, "the event was drawn with another configuration (digest differs)");
+    fail(ErrorKind::Mismatch, "event " + std::to_string(ev.event_index) +
+                                  ": config_digest: the event was drawn with another configuration (digest " +
+                                  ev.config_digest + ", the configuration's is " + cfg.digest + ")");
+  if (opt.duration > kMaxEncounterDuration)
+    fail(ErrorKind::Usage, "--duration " + std::to_string(opt.duration) + " exceeds the limit of " +
+                               std::to_string(kMaxEncounterDuration) + " (1/gammadot)");
   const std::string model = opt.model.empty() ? cfg.dem.model : opt.model;
   EncounterSystem sys = place_pair(pop, ev, cfg);
-  if (model == "ballistic") return resolve_ballistic(std::move(sys), ev, cfg);
-  if (model == "merge") return resolve_merge(std::move(sys), ev, cfg);
-  if (model == "stokesian") {
-    return resolve_stokesian(std::move(sys), ev, cfg, settings_for(cfg, opt), opt.duration);
+  EncounterResult r;
+  if (model == "ballistic") r = resolve_ballistic(std::move(sys), ev, cfg);
+  else if (model == "merge") r = resolve_merge(std::move(sys), ev, cfg);
+  else if (model == "stokesian") {
+    bool capped = false;
+    const double duration = opt.duration >= 0 ? opt.duration : capped_encounter_duration(ev, cfg.dem.n_rot, &capped);
+    r = resolve_stokesian(std::move(sys), ev, cfg, settings_for(cfg, opt), duration);
+    if (capped) r.diagnostics["duration_capped"] = true;
+  } else {
+    fail(ErrorKind::Usage, "unknown model '" + model + "'");
   }
-  fail(ErrorKind::Usage, "unknown model '" + model + "'");
+  r.event_digest = ev.digest;
+  r.config_digest = cfg.digest;
+  strip_wall_time(r);
+  return r;
 }
 
 }  // namespace shearagg::dem

@@ -18,11 +18,28 @@ struct ResolveOptions {
   double duration = -1;           // override of the E20 duration (1/gammadot); < 0: E20
 };
 
+// The longest encounter simulated (units of 1/gammadot). The E20 duration grows as
+// 1/|y0| and is unbounded for an offset on the stagnation streamline (y0 = 0, a valid
+// draw of E7); it is capped here and the cap is recorded in the diagnostics
+// ("duration_capped"). With the default start distance and n_rot the E20 duration
+// reaches the cap only for |y0| < ~1e-3 R_ij, where j does not reach i within the
+// cap either: the outcome is a miss, as without the cap. --duration may not exceed it.
+constexpr double kMaxEncounterDuration = 1000.0;
+
+// The E20 duration of the event, capped at kMaxEncounterDuration (*capped tells).
+double capped_encounter_duration(const Event& ev, double n_rot, bool* capped);
+
 struct DemSettings;
 // The Stokesian DEM's settings: the config's, overridden by the command-line options.
 DemSettings settings_for(const RunConfig& cfg, const ResolveOptions& opt);
 
+// Resolves the event. The result carries the digests of the snapshot, the event and
+// the configuration; wall-clock time is kept out of it (res.wall_seconds, reported on
+// stderr by dem-encounter) so identical inputs give byte-identical files.
 EncounterResult resolve_encounter(const Population& pop, const Event& ev, const RunConfig& cfg,
                                   const ResolveOptions& opt);
+
+// Moves the wall-clock diagnostics out of the result's diagnostics into res.wall_seconds.
+void strip_wall_time(EncounterResult& res);
 
 }  // namespace shearagg::dem

@@ -6,6 +6,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,12 @@ class Handle {
   ~Handle() { reset(); }
   hid_t id() const { return id_; }
   bool valid() const { return id_ >= 0; }
+  // Gives up ownership without closing.
+  hid_t release() {
+    const hid_t id = id_;
+    id_ = H5I_INVALID_HID;
+    return id;
+  }
   void reset() {
     if (id_ >= 0 && closer_) closer_(id_);
     id_ = H5I_INVALID_HID;
@@ -45,7 +52,8 @@ class Handle {
 // A location (file or group) with its file name for messages.
 class Group {
  public:
-  Group(Handle h, std::string file, std::string path) : h_(std::move(h)), file_(std::move(file)), path_(std::move(path)) {}
+  Group(Handle h, std::string file, std::string path, std::uintmax_t file_size = 0)
+      : h_(std::move(h)), file_(std::move(file)), path_(std::move(path)), file_size_(file_size) {}
   hid_t id() const { return h_.id(); }
   const std::string& file() const { return file_; }
   const std::string& path() const { return path_; }
@@ -78,15 +86,41 @@ class Group {
   std::vector<std::string> read_strings(const std::string& name) const;
   std::string dataset_attr_string(const std::string& dataset, const std::string& attr) const;
 
+  // Files being written: flushes every buffered byte to the file and closes it,
+  // checking both (a full disk or a file-size limit shows up here, when HDF5 writes
+  // its metadata). Error(Io) naming the file. Call it on the root of a file from
+  // create_file after every group and dataset of it is closed (out of scope).
+  void close_file();
+
+  // Number of elements of dataset `ds` with extents `shape`, checked against the file
+  // (Error(Input) naming the dataset when the declared size cannot be stored in it).
+  hsize_t checked_extent(const std::string& name, const std::vector<hsize_t>& shape, hid_t ds,
+                         size_t file_element_size) const;
+
  private:
   Handle h_;
   std::string file_;
   std::string path_;
+  std::uintmax_t file_size_ = 0;  // size of the file read (0: a file being written); bounds every read
 };
 
+// Datasets with data are written chunked (one chunk) with HDF5's Fletcher32 checksum,
+// which every read verifies: a corrupted data block is a read error, not wrong values.
+// Readers bound each dataset's declared extent by the size of the file and by the
+// dataset's stored size, so a corrupted dataspace cannot make them allocate more than
+// the file holds; attributes must be scalar.
 // Creates (truncating) an HDF5 file. Use through write_atomically.
 Group create_file(const std::string& path);
 // Opens an existing HDF5 file read-only; Error(Input) if missing or not HDF5.
 Group open_file(const std::string& path);
+
+// Runs `read` (a complete read of `path`) first in a forked child process, then, if
+// the child did not die of a signal, returns and the caller reads for real. HDF5 1.10
+// does not bounds-check references into its global heap: a corrupted variable-length
+// string (attribute or dataset) can crash the library inside H5Aread/H5Dread. A child
+// that dies (or runs longer than `timeout_s`) means the file is corrupt: Error(Input)
+// naming it. A child that fails with an error is not reported here: the caller's own
+// read fails the same way (reads are deterministic) and reports the item.
+void probe_read(const std::string& path, const std::function<void()>& read, unsigned timeout_s = 120);
 
 }  // namespace shearagg::h5

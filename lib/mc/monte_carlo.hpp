@@ -52,8 +52,9 @@ inline double waiting_time(double f_tot, double u) { return -std::log1p(-u) / f_
 // the disc x^2 + y^2 <= rho^2; z0 = -sign(y) * start_factor * R_ij (upstream).
 Vec3 sample_offset(double rho, double R_ij, double start_factor, Rng& rng);
 
-// A digest of the state an event is drawn from (next_event, time, ids, sizes), so an
-// event or encounter cannot be applied to another snapshot by mistake.
+// A digest of the whole state an event is drawn from (scales, time, counters, seed,
+// every aggregate's id, lineage, positions and bonds, doublings, history), so an event
+// or encounter cannot be applied to another snapshot by mistake.
 std::string population_digest(const Population& pop);
 
 // population-update --init: N0 monomers, DeltaV = N0 (4/3) pi a^3 / phi (section 2).

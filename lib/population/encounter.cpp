@@ -4,7 +4,9 @@
 #include <set>
 
 #include "core/atomic_file.hpp"
+#include "core/config.hpp"
 #include "core/error.hpp"
+#include "core/json_text.hpp"
 #include "core/version.hpp"
 
 namespace shearagg {
@@ -13,7 +15,12 @@ using nlohmann::json;
 
 namespace {
 constexpr int kEventFormatVersion = 1;
+// Sizes above this cannot come from a valid population (system.n0 <= 10000, and the
+// sub-volume doublings keep the number of aggregates, not their sizes, growing).
+constexpr std::int64_t kMaxEventSize = 100000000;
 }
+
+std::string event_digest(const json& j) { return fnv1a_hex(j.dump()); }
 
 json event_to_json(const Event& e) {
   const Units& u = e.units;
@@ -85,9 +92,9 @@ Event event_from_json(const json& j, const std::string& src) {
   e.units.force = sc["force"].get<double>();
   if (!(e.units.length > 0 && e.units.time > 0 && e.units.force > 0)) err("scales", "must be positive");
   const Units& u = e.units;
-  if (!need("event_index").is_number_integer() || j["event_index"].get<std::int64_t>() < 0)
-    err("event_index", "expected an integer >= 0");
-  e.event_index = j["event_index"].get<std::int64_t>();
+  if (!need("event_index").is_number_integer()) err("event_index", "expected an integer >= 0");
+  e.event_index = json_to_int64(j["event_index"], src, "event_index", ErrorKind::Input);
+  if (e.event_index < 0) err("event_index", "expected an integer >= 0");
   e.waiting_time = num("waiting_time") / u.time;
   e.time_after = num("time_after") / u.time;
   e.f_tot = num("f_tot") * u.time;
@@ -95,12 +102,16 @@ Event event_from_json(const json& j, const std::string& src) {
   const json& pair = need("pair");
   if (!pair.is_array() || pair.size() != 2 || !pair[0].is_number_integer() || !pair[1].is_number_integer())
     err("pair", "expected two integer ids");
-  e.id_i = pair[0];
-  e.id_j = pair[1];
+  e.id_i = json_to_int64(pair[0], src, "pair", ErrorKind::Input);
+  e.id_j = json_to_int64(pair[1], src, "pair", ErrorKind::Input);
   if (e.id_i < 0 || e.id_j < 0 || e.id_i == e.id_j) err("pair", "ids must be distinct and >= 0");
-  auto sz = vec("sizes", 2);
-  e.size_i = static_cast<int>(sz[0]);
-  e.size_j = static_cast<int>(sz[1]);
+  const json& sz = need("sizes");
+  if (!sz.is_array() || sz.size() != 2) err("sizes", "expected two integers");
+  for (int k = 0; k < 2; ++k) {
+    const std::int64_t n = json_to_int64(sz[static_cast<size_t>(k)], src, "sizes", ErrorKind::Input);
+    if (n < 1 || n > kMaxEventSize) err("sizes", "must be in 1.." + std::to_string(kMaxEventSize));
+    (k == 0 ? e.size_i : e.size_j) = static_cast<int>(n);
+  }
   auto r = vec("outer_radii", 2);
   e.radius_i = r[0] / u.length;
   e.radius_j = r[1] / u.length;
@@ -118,15 +129,11 @@ Event event_from_json(const json& j, const std::string& src) {
 }
 
 Event read_event(const std::string& path) {
-  std::string text = read_text_file(path);
-  json j;
+  const json j = parse_json_text(read_text_file(path), path, ErrorKind::Input);
   try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    fail(ErrorKind::Input, path + ": not valid JSON: " + e.what());
-  }
-  try {
-    return event_from_json(j, path);
+    Event e = event_from_json(j, path);
+    e.digest = event_digest(j);
+    return e;
   } catch (const json::exception& e) {
     fail(ErrorKind::Input, path + ": malformed event: " + e.what());
   }

@@ -28,7 +28,12 @@ struct Event {
   std::string config_digest;
   std::string snapshot_digest;  // ties the event to the snapshot it was drawn from
   Units units;
+  std::string digest;           // event_digest of the file it was read from (not in the file)
 };
+
+// Digest of an event document: FNV-1a 64 of its canonical dump (keys sorted), so the
+// same file always gives the same digest whoever reads it.
+std::string event_digest(const nlohmann::json& j);
 
 nlohmann::json event_to_json(const Event& e);
 Event event_from_json(const nlohmann::json& j, const std::string& source);
@@ -43,10 +48,13 @@ struct EncounterResult {
   double simulated_time = 0;                // DEM time (internal); not population time
   std::int64_t n_steps = 0;
   std::string model, integrator, population;
-  std::string snapshot_digest;
+  std::string snapshot_digest;   // population_digest of the snapshot the event was drawn from
+  std::string event_digest;      // event_digest of the event file
+  std::string config_digest;     // digest of the run configuration
   nlohmann::json diagnostics = nlohmann::json::object();
   Units units;
   double viscosity = 0;
+  double wall_seconds = -1;      // wall-clock time of the simulation (< 0: none): reported, never written
 };
 
 EncounterResult read_encounter(const std::string& path);

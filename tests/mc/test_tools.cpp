@@ -222,6 +222,7 @@ TEST_F(BadInput, WrongFormatVersion) {
     h5::Group f = h5::create_file(dir + "/v99.h5");
     f.set_attr("format", "shearagg-population");
     f.set_attr("format_version", std::int64_t{99});
+    f.close_file();
   }
   expect_failure("mc-schedule", "--config run.json --snapshot v99.h5 --out e.json", 3,
                  {"v99.h5", "format_version", "unsupported version 99"}, "e.json");
@@ -234,7 +235,8 @@ TEST_F(BadInput, MissingDatasetIsNamed) {
   {
     h5::Group f = h5::create_file(dir + "/hollow.h5");
     f.set_attr("format", "shearagg-population");
-    f.set_attr("format_version", std::int64_t{1});
+    f.set_attr("format_version", std::int64_t{2});
+    f.close_file();
   }
   expect_failure("mc-schedule", "--config run.json --snapshot hollow.h5 --out e.json", 3, {"hollow.h5", "@radius"},
                  "e.json");
@@ -265,7 +267,7 @@ TEST_F(BadInput, EncounterThatDoesNotMatchTheEvent) {
   ASSERT_EQ(run_tool("mc-schedule", "--config other.json --snapshot o0.h5 --out oe0.json", dir).code, 0);
   // The other event with this run's snapshot and encounter: refused (exit 6, mismatch).
   expect_failure("population-update", "--config run.json --snapshot s0.h5 --event oe0.json --encounter r0.h5 --out s1.h5",
-                 6, {"r0.h5", "does not match"}, "s1.h5");
+                 6, {"oe0.json", "config_digest"}, "s1.h5");
   // A snapshot from another configuration is refused by every tool.
   expect_failure("mc-schedule", "--config run.json --snapshot o0.h5 --out x.json", 6, {"o0.h5", "configuration"},
                  "x.json");

@@ -49,13 +49,24 @@ int main(int argc, char** argv) {
     require_distinct_paths({config, snapshot, event}, {out, opt.trajectory_path, opt.failure_dump_path});
     const RunConfig cfg = load_config(config);
     const Population pop = read_population(snapshot);
+    check_run_invariants(pop, snapshot);
     if (single) {
       if (aggregate < 0 || opt.duration < 0) fail(ErrorKind::Usage, "--single needs --aggregate ID and --duration T");
-      write_encounter(out, dem::simulate_single(pop, aggregate, opt.duration, cfg, dem::settings_for(cfg, opt)));
+      if (opt.duration > dem::kMaxEncounterDuration)
+        fail(ErrorKind::Usage, "--duration exceeds the limit of " + std::to_string(dem::kMaxEncounterDuration) +
+                                   " (1/gammadot)");
+      EncounterResult r = dem::simulate_single(pop, aggregate, opt.duration, cfg, dem::settings_for(cfg, opt));
+      r.config_digest = cfg.digest;
+      dem::strip_wall_time(r);
+      write_encounter(out, r);
+      if (!quiet && r.wall_seconds >= 0) std::cerr << "dem-encounter: wall time " << r.wall_seconds << " s\n";
       return;
     }
     if (event.empty()) fail(ErrorKind::Usage, "--event is required (or use --single)");
     const Event ev = read_event(event);
-    write_encounter(out, dem::resolve_encounter(pop, ev, cfg, opt));
+    const EncounterResult r = dem::resolve_encounter(pop, ev, cfg, opt);
+    write_encounter(out, r);
+    // Wall time is not part of the result file (identical inputs, identical bytes).
+    if (!quiet && r.wall_seconds >= 0) std::cerr << "dem-encounter: wall time " << r.wall_seconds << " s\n";
   });
 }

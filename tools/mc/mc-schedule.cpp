@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     require_distinct_paths({config, snapshot}, {out});
     const RunConfig cfg = load_config(config);
     const Population pop = read_population(snapshot);
+    check_run_invariants(pop, snapshot);
     if (pop.config_digest != cfg.digest)
       fail(ErrorKind::Mismatch, snapshot + ": the snapshot was made with another configuration than " + config +
                                     " (config digest " + pop.config_digest + " vs " + cfg.digest + ")");

@@ -4,6 +4,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/config.hpp"
+#include "dem/result_check.hpp"
 #include "mc/monte_carlo.hpp"
 #include "population/snapshot_io.hpp"
 #include "tool_main.hpp"
@@ -53,10 +54,13 @@ int main(int argc, char** argv) {
       if (snapshot.empty() || event.empty() || encounter.empty())
         fail(ErrorKind::Usage, "an update needs --snapshot, --event and --encounter (or use --init)");
       pop = read_population(snapshot);
+      check_run_invariants(pop, snapshot);
       if (pop.config_digest != cfg.digest)
         fail(ErrorKind::Mismatch, snapshot + ": the snapshot was made with another configuration than " + config);
       const Event ev = read_event(event);
       const EncounterResult res = read_encounter(encounter);
+      dem::check_event_belongs(pop, ev, cfg, snapshot, event);
+      dem::check_result_belongs(pop, ev, res, cfg, encounter);
       try {
         mc::apply_encounter(pop, ev, res, cfg);
       } catch (const Error& e) {
