@@ -25,6 +25,11 @@ void write_atomically(const std::string& path, const std::function<void(const st
   std::string tmp = (dir / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()))).string();
   try {
     write(tmp);
+  } catch (const Error& e) {
+    fs::remove(tmp, ec);
+    // Name the file the user asked for, not only the temporary.
+    if (e.kind() == ErrorKind::Io) fail(ErrorKind::Io, "cannot write " + path + ": " + e.what());
+    throw;
   } catch (...) {
     fs::remove(tmp, ec);
     throw;

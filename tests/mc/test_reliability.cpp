@@ -188,7 +188,7 @@ TEST_F(Reliability, EventFromASnapshotWithOtherGeometryIsRefused) {
   EXPECT_NE(mc::population_digest(pop), mc::population_digest(read_population(p("s.h5"))));
   ASSERT_EQ(run_tool("mc-schedule", "--config run.json --snapshot s2.h5 --out e2.json", dir).code, 0);
   expect_failure("dem-encounter", "--config run.json --snapshot s.h5 --event e2.json --out x.h5", 6,
-                 {"snapshot_digest"}, "x.h5");
+                 {"e2.json", "snapshot_digest"}, "x.h5");
   ASSERT_EQ(run_tool("dem-encounter", "--config run.json --snapshot s2.h5 --event e2.json --out f.h5", dir).code, 0);
   expect_failure("population-update", "--config run.json --snapshot s.h5 --event e2.json --encounter f.h5 --out n.h5",
                  6, {"e2.json", "snapshot_digest"}, "n.h5");

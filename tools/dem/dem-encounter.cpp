@@ -4,6 +4,7 @@
 #include "core/atomic_file.hpp"
 #include "core/config.hpp"
 #include "dem/resolve.hpp"
+#include "dem/result_check.hpp"
 #include "dem/stokesian_dem.hpp"
 #include "population/snapshot_io.hpp"
 #include "tool_main.hpp"
@@ -64,7 +65,14 @@ int main(int argc, char** argv) {
     }
     if (event.empty()) fail(ErrorKind::Usage, "--event is required (or use --single)");
     const Event ev = read_event(event);
-    const EncounterResult r = dem::resolve_encounter(pop, ev, cfg, opt);
+    dem::check_event_belongs(pop, ev, cfg, snapshot, event);  // names the event file and field
+    EncounterResult r;
+    try {
+      r = dem::resolve_encounter(pop, ev, cfg, opt);
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::Mismatch) throw;
+      fail(ErrorKind::Mismatch, event + " and " + snapshot + ": " + e.what());
+    }
     write_encounter(out, r);
     // Wall time is not part of the result file (identical inputs, identical bytes).
     if (!quiet && r.wall_seconds >= 0) std::cerr << "dem-encounter: wall time " << r.wall_seconds << " s\n";
