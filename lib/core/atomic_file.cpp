@@ -41,6 +41,17 @@ void write_atomically(const std::string& path, const std::function<void(const st
   }
 }
 
+void require_writable_folder(const std::string& path) {
+  fs::path target(path);
+  fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    fail(ErrorKind::Io, "cannot write " + path + ": folder " + dir.string() + " does not exist");
+  if (::access(dir.c_str(), W_OK) != 0)
+    fail(ErrorKind::Io, "cannot write " + path + ": folder " + dir.string() + " is not writable (" +
+                            std::strerror(errno) + ")");
+}
+
 void write_text_atomically(const std::string& path, const std::string& text) {
   write_atomically(path, [&](const std::string& tmp) {
     std::ofstream out(tmp, std::ios::binary);

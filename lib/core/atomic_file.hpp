@@ -21,6 +21,10 @@ void write_text_atomically(const std::string& path, const std::string& text);
 // existing input count too). Empty paths and "-" (standard input/output) are skipped.
 void require_distinct_paths(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs);
 
+// Error(Io) naming `path` unless its folder exists and is writable (checked before
+// long work whose result could not be written; the write itself is still checked).
+void require_writable_folder(const std::string& path);
+
 // Reads a whole text file; throws Error(Input) naming the file if it cannot.
 std::string read_text_file(const std::string& path);
 

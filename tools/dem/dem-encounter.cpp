@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
     opt.failure_dump_path = out + ".failed.json";
     require_distinct_paths({config, snapshot, event}, {out, opt.trajectory_path, opt.failure_dump_path});
     const RunConfig cfg = load_config(config);
+    require_writable_folder(out);  // before the simulation, not after it
     const Population pop = read_population(snapshot);
     check_run_invariants(pop, snapshot);
     if (single) {
