@@ -21,9 +21,12 @@ struct ResolveOptions {
 // The longest encounter simulated (units of 1/gammadot). The E20 duration grows as
 // 1/|y0| and is unbounded for an offset on the stagnation streamline (y0 = 0, a valid
 // draw of E7); it is capped here and the cap is recorded in the diagnostics
-// ("duration_capped"). With the default start distance and n_rot the E20 duration
-// reaches the cap only for |y0| < ~1e-3 R_ij, where j does not reach i within the
-// cap either: the outcome is a miss, as without the cap. --duration may not exceed it.
+// ("duration_capped"). With the defaults (start factor 5, n_rot = 8: E20 = 4 R_ij/|y0|
+// + 32 pi) the cap is reached for |y0| < 4.4e-3 R_ij, i.e. with probability
+// (4.4e-3/eps)^2 < 8e-5 per event (E7: density of y proportional to |y| on |y| <= eps R_ij);
+// those encounters are cut short (j arrives late or not at all, fewer rotations after
+// contact), so their outcome may differ from an uncapped simulation. --duration may
+// not exceed the cap.
 constexpr double kMaxEncounterDuration = 1000.0;
 
 // The E20 duration of the event, capped at kMaxEncounterDuration (*capped tells).
