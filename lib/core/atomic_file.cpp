@@ -33,7 +33,8 @@ void write_text(const std::string& tmp, const std::string& text) {
   if (!out) fail(ErrorKind::Io, "cannot open " + tmp + " for writing");
   out << text;
   out.flush();
-  if (!out) fail(ErrorKind::Io, "error while writing " + tmp);
+  out.close();  // a failed close (full disk, file-size limit) sets failbit too
+  if (!out) fail(ErrorKind::Io, "cannot write " + tmp + " (disk full or file-size limit?)");
 }
 
 }  // namespace
@@ -43,6 +44,11 @@ void write_atomically(const std::string& path, const std::function<void(const st
   std::error_code ec;
   try {
     write(tmp);
+  } catch (const Error& e) {
+    fs::remove(tmp, ec);
+    // Name the file the user asked for, not only the temporary.
+    if (e.kind() == ErrorKind::Io) fail(ErrorKind::Io, "cannot write " + path + ": " + e.what());
+    throw;
   } catch (...) {
     fs::remove(tmp, ec);
     throw;
@@ -52,6 +58,17 @@ void write_atomically(const std::string& path, const std::function<void(const st
     fs::remove(tmp, ec);
     fail(ErrorKind::Io, "cannot rename " + tmp + " to " + path + ": " + std::strerror(e));
   }
+}
+
+void require_writable_folder(const std::string& path) {
+  fs::path target(path);
+  fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    fail(ErrorKind::Io, "cannot write " + path + ": folder " + dir.string() + " does not exist");
+  if (::access(dir.c_str(), W_OK) != 0)
+    fail(ErrorKind::Io, "cannot write " + path + ": folder " + dir.string() + " is not writable (" +
+                            std::strerror(errno) + ")");
 }
 
 void write_text_atomically(const std::string& path, const std::string& text) {

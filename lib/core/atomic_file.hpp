@@ -36,6 +36,10 @@ bool same_file(const std::string& a, const std::string& b);
 // Error(Usage) naming both paths if two inputs name the same file (same_file).
 void require_distinct_inputs(const std::vector<std::string>& inputs);
 
+// Error(Io) naming `path` unless its folder exists and is writable (checked before
+// long work whose result could not be written; the write itself is still checked).
+void require_writable_folder(const std::string& path);
+
 // Reads a whole text file; throws Error(Input) naming the file if it cannot.
 std::string read_text_file(const std::string& path);
 

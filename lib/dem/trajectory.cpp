@@ -141,7 +141,7 @@ void TrajectoryWriter::write_xyz(const std::string& tmp) const {
 
 void TrajectoryWriter::write_h5(const std::string& tmp) const {
   const std::size_t n = origin_.size(), nf = time_.size();
-  const h5::Group root = h5::create_file(tmp);
+  h5::Group root = h5::create_file(tmp);
   root.set_attr("format", "shearagg-trajectory");
   root.set_attr("format_version", std::int64_t{1});
   root.set_attr("program", std::string("shearagg ") + kVersion);
@@ -171,15 +171,18 @@ void TrajectoryWriter::write_h5(const std::string& tmp) const {
   root.write("gammadot_t", time_, {nf}, "1");
   root.write("steps", steps_, {nf});
   root.write("contacts", contacts_, {nf});
-  const h5::Group frames = root.create_group("frames");
-  for (std::size_t k = 0; k < nf; ++k) {
-    const h5::Group g = frames.create_group(frame_name(k, nf));
-    std::vector<double> pos(3 * n);
-    for (std::size_t b = 0; b < n; ++b)
-      for (int c = 0; c < 3; ++c) pos[3 * b + static_cast<std::size_t>(c)] = x_[k][b][c] * units_.length;
-    g.write("position", pos, {n, 3}, "m");
-    g.write("bonds", std::vector<std::int64_t>(bonds_[k].begin(), bonds_[k].end()), {n});
+  {
+    const h5::Group frames = root.create_group("frames");
+    for (std::size_t k = 0; k < nf; ++k) {
+      const h5::Group g = frames.create_group(frame_name(k, nf));
+      std::vector<double> pos(3 * n);
+      for (std::size_t b = 0; b < n; ++b)
+        for (int c = 0; c < 3; ++c) pos[3 * b + static_cast<std::size_t>(c)] = x_[k][b][c] * units_.length;
+      g.write("position", pos, {n, 3}, "m");
+      g.write("bonds", std::vector<std::int64_t>(bonds_[k].begin(), bonds_[k].end()), {n});
+    }
   }
+  root.close_file();  // the file is built in memory: this writes it, checked (lib/io/h5.hpp)
 }
 
 std::string TrajectoryWriter::xdmf_text(const std::string& h5_name) const {

@@ -2,6 +2,8 @@ shearagg_add_test(test_mc_sampling SOURCES test_sampling.cpp DEPS shearagg_mc LA
 shearagg_add_test(test_mc_smoluchowski SOURCES test_smoluchowski.cpp DEPS shearagg_dem LABELS "unit;mc")
 shearagg_add_test(test_mc_tools SOURCES test_tools.cpp DEPS shearagg_dem LABELS "tool;mc;population")
 add_dependencies(test_mc_tools mc-schedule population-update dem-encounter)
+shearagg_add_test(test_mc_reliability SOURCES test_reliability.cpp DEPS shearagg_dem LABELS "tool;mc;population")
+add_dependencies(test_mc_reliability mc-schedule population-update dem-encounter stokes-probe)
 shearagg_add_bench(bench_mc_cycle SOURCES bench_mc_cycle.cpp DEPS shearagg_dem)
 if(TARGET bench_mc_cycle)
   target_compile_definitions(bench_mc_cycle PRIVATE SHEARAGG_TOOL_DIR="${PROJECT_BINARY_DIR}/tools")
