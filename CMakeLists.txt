@@ -47,7 +47,7 @@ endif()
 # Eigen: no OpenMP threads inside (2-core machine, processes run in parallel instead).
 target_compile_definitions(shearagg_options INTERFACE EIGEN_DONT_PARALLELIZE)
 
-# shearagg_add_module(NAME SOURCES ... DEPS ...): one static library per section of MODEL.md.
+# shearagg_add_module(NAME SOURCES ... DEPS ...): one static library per section of docs/model.md.
 function(shearagg_add_module name)
   cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
   add_library(shearagg_${name} STATIC ${M_SOURCES})

@@ -21,7 +21,7 @@ analysis:
 resources:
   segment_minutes_per_event: 1.0
 # The run configuration of every (population, realization) minus population and seed
-# (workflow/schemas/config.schema.json; unset keys take MODEL.md table 1 values).
+# (workflow/schemas/config.schema.json; unset keys take docs/model.md table 1 values).
 model:
   config_version: 1
   system:

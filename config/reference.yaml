@@ -1,4 +1,4 @@
-# shearagg reference run (MODEL.md table 1): N0 = 200, three realizations per population.
+# shearagg reference run (docs/model.md table 1): N0 = 200, three realizations per population.
 # 1200 events per realization cover the AR sample at 600 events and the size curves'
 # time range (docs/workflow.md, "Reference run"). Segments of 50 events: 24 jobs per chain.
 run: reference

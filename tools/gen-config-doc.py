@@ -21,9 +21,9 @@ one per run (`results/<run>/<population>/r<k>/config.json`) from its YAML config
 
 Rules:
 - Values are **SI** (the `unit` column). Internally the tools convert once to the
-  dimensionless system of MODEL.md section 1 (length a, time 1/gammadot, force
+  dimensionless system of docs/model.md section 1 (length a, time 1/gammadot, force
   6 pi mu a^2 gammadot; `lib/core/units.hpp`).
-- Every key has a default (MODEL.md table 1, the reference run); only `config_version`
+- Every key has a default (docs/model.md table 1, the reference run); only `config_version`
   is required. A minimal valid file is `{"config_version": 1}`.
 - **Unknown keys are errors** (a misspelling never passes silently), as are wrong types and
   values outside the ranges below. The message names the file and the key, e.g.

@@ -1,4 +1,4 @@
-# contact: colloidal interactions between primary particles (MODEL.md section 4):
+# contact: colloidal interactions between primary particles (docs/model.md section 4):
 # van der Waals E9, JKR with hysteresis E10-E12, population-B bond springs E13-E15,
 # force-field assembly with the analytic Jacobian. docs/contact.md documents it.
 shearagg_add_module(contact

@@ -265,7 +265,7 @@ StepReport ForceField::update_contacts(const std::vector<Vec3>& x, ContactSet& c
   const int n = static_cast<int>(x.size());
   check_indices(contacts, n);
   StepReport rep;
-  // Rupture: in contact and h > h_po (MODEL.md 4.2). The bond and its springs are deleted.
+  // Rupture: in contact and h > h_po (docs/model.md 4.2). The bond and its springs are deleted.
   std::vector<ContactPair>& cp = contacts.pairs();
   std::vector<ContactPair> kept;
   kept.reserve(cp.size());

@@ -1,4 +1,4 @@
-// Colloidal force field over a set of primary particles (MODEL.md section 4), internal units
+// Colloidal force field over a set of primary particles (docs/model.md section 4), internal units
 // (a = 1, force 6 pi mu a^2 gammadot, torque force*a; core/units.hpp).
 //
 // Every pair (a, b) is either in JKR contact (it is in the ContactSet, possibly with bond
@@ -120,12 +120,12 @@ class ForceField {
   // normalised mean of the old and new bond normals (E15).
   void advance_springs(const std::vector<Vec3>& x_old, const std::vector<Vec3>& x_new,
                        const std::vector<Vec3>& theta, ContactSet& contacts) const;
-  // Hysteresis (MODEL.md 4.2): contact pairs with h > h_po are deleted (bond and springs);
+  // Hysteresis (docs/model.md 4.2): contact pairs with h > h_po are deleted (bond and springs);
   // other pairs with h <= 0 enter contact (population B: unstrained springs created).
   StepReport update_contacts(const std::vector<Vec3>& x, ContactSet& contacts) const;
   void apply_yield(const std::vector<Vec3>& x, ContactSet& contacts, StepReport& report) const;
 
-  // The contact switch (MODEL.md 4.2), the one statement of the rule: a pair not in contact
+  // The contact switch (docs/model.md 4.2), the one statement of the rule: a pair not in contact
   // enters contact at h <= switch_gap(false) = 0, a pair in contact leaves it at
   // h > switch_gap(true) = h_po. update_contacts() applies it; the DEM's event location
   // (lib/dem/event_location.hpp) stops steps at it.

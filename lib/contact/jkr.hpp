@@ -1,4 +1,4 @@
-// JKR contact between two equal spheres (MODEL.md 4.2, E10-E12), internal units.
+// JKR contact between two equal spheres (docs/model.md 4.2, E10-E12), internal units.
 //
 // E11 gives the gap as a function of the normal load F (positive = compressive/repulsive):
 //   h(F) = (b0^2/a) ((1 + s)/2)^(1/3) (1 - 3 s)/3,   s = sqrt(1 + F/F_adh),   F >= -F_adh.

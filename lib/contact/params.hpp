@@ -1,4 +1,4 @@
-// Parameters of the colloidal interactions between primary particles (MODEL.md section 4):
+// Parameters of the colloidal interactions between primary particles (docs/model.md section 4):
 // retarded van der Waals (E9), JKR contact with hysteresis (E10-E12) and, for population B,
 // the Becker-Briesen tangential and torsional bond springs (E13-E15).
 //
@@ -19,16 +19,16 @@ struct RunConfig;
 
 namespace shearagg::contact {
 
-// Population A: central forces only. Population B: plus bond springs (MODEL.md 1, 4.3).
+// Population A: central forces only. Population B: plus bond springs (docs/model.md 1, 4.3).
 enum class PopulationModel { A, B };
 
-// What a spring does when its strain exceeds the maximum (MODEL.md 4.3 [choice]).
+// What a spring does when its strain exceeds the maximum (docs/model.md 4.3 [choice]).
 enum class YieldRule {
   Reanchor,  // "reanchor" (default): the spring is re-anchored unstrained in the current configuration
   Cap,       // "cap": the strain is held at the maximum (perfectly plastic slider)
 };
 
-// Every default is MODEL.md table 1 (the reference run).
+// Every default is docs/model.md table 1 (the reference run).
 struct ContactParams {
   PopulationModel population = PopulationModel::A;  // config "population": "A" | "B"
   // --- E9, retarded van der Waals (config "interactions.*") ---

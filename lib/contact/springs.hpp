@@ -1,4 +1,4 @@
-// Population B bond springs (MODEL.md 4.3, Becker & Briesen 2008), internal units (a = 1).
+// Population B bond springs (docs/model.md 4.3, Becker & Briesen 2008), internal units (a = 1).
 //
 // Reading of the model [choice, docs/contact.md "Spring reading"]: each bonded particle
 // carries a body-fixed rod of length L = 2a, stored here as a lab-frame unit vector that is
@@ -62,7 +62,7 @@ Vec3 rotate(const Vec3& theta, const Vec3& v);
 // over the step (ForceField uses the normalised mean of the old and new n).
 void advance_spring(SpringState& s, const Vec3& theta_a, const Vec3& theta_b, const Vec3& axis);
 
-// Yield rule at the current normal (MODEL.md 4.3): a tangential spring with |xi| > xi_max, or
+// Yield rule at the current normal (docs/model.md 4.3): a tangential spring with |xi| > xi_max, or
 // the torsion with |phi| > phi_max, is re-anchored unstrained (YieldRule::Reanchor: rod along
 // the current centre line, phi = 0) or capped at the maximum (YieldRule::Cap: xi = xi_max
 // along the current xi direction, phi = phi_max sign(phi)). The JKR contact is untouched.

@@ -1,4 +1,4 @@
-// Retarded van der Waals force between two equal spheres (MODEL.md 4.1, E9), internal units.
+// Retarded van der Waals force between two equal spheres (docs/model.md 4.1, E9), internal units.
 #pragma once
 #include <cmath>
 

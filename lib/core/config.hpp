@@ -1,5 +1,5 @@
 // The run configuration: one JSON document with every parameter of a run
-// (MODEL.md table 1, contact model, numerical settings, seed). Keys, types, ranges,
+// (docs/model.md table 1, contact model, numerical settings, seed). Keys, types, ranges,
 // defaults and units are defined once, in workflow/schemas/config.schema.json,
 // which is embedded in the library at build time; docs/config.md documents it.
 // All values here are SI, exactly as in the file; Units converts to internal.

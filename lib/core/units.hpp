@@ -1,5 +1,5 @@
 // The one place where SI values and the internal dimensionless system meet
-// (MODEL.md section 1, internal units [choice]):
+// (docs/model.md section 1, internal units [choice]):
 //   length  a                      (primary-particle radius)
 //   time    1/gammadot             (inverse shear rate)
 //   force   6 pi mu a^2 gammadot   (so a single sphere's Stokes drag coefficient is 1)

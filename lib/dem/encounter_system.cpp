@@ -40,7 +40,7 @@ Bond new_bond(const std::vector<Vec3>& x, int p, int q, bool springs) {
   b.q = std::max(p, q);
   b.has_springs = springs;
   if (springs) {
-    // The creation rule of MODEL.md 4.3 lives in lib/contact (unstrained springs).
+    // The creation rule of docs/model.md 4.3 lives in lib/contact (unstrained springs).
     const contact::SpringState st =
         contact::spring_at_creation((x[static_cast<size_t>(b.q)] - x[static_cast<size_t>(b.p)]).normalized());
     b.rod_p = st.rod_a;

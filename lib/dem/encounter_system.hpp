@@ -1,4 +1,4 @@
-// The two aggregates of one encounter as one particle system (MODEL.md section 5):
+// The two aggregates of one encounter as one particle system (docs/model.md section 5):
 // placement from the event (E7, orientation per section 2), and the split of the
 // final contact graph into the aggregates that the encounter returns.
 #pragma once
@@ -31,7 +31,7 @@ EncounterSystem place_pair(const Population& pop, const Event& ev, const RunConf
 std::vector<Aggregate> split_components(const EncounterSystem& sys, std::string* outcome);
 
 // A fresh bond between global particles p and q (population B: rods pointing at
-// the partner, torsion 0; MODEL.md 4.3).
+// the partner, torsion 0; docs/model.md 4.3).
 Bond new_bond(const std::vector<Vec3>& x, int p, int q, bool springs);
 
 }  // namespace shearagg::dem

@@ -1,4 +1,4 @@
-// Event location of the flexible integrators (MODEL.md section 4.2, docs/dem.md "Event
+// Event location of the flexible integrators (docs/model.md section 4.2, docs/dem.md "Event
 // location"): how far along a straight move x0 -> x1 the particles may go before a pair
 // passes its contact switch (formation at h = 0, rupture at h = h_po, the rule of
 // contact::ForceField::switch_gap) or closes its gap too fast to resolve vdW capture.

@@ -1,4 +1,4 @@
-// "explicit-paper": the published integrator (MODEL.md E19), explicit Euler with
+// "explicit-paper": the published integrator (docs/model.md E19), explicit Euler with
 // dt = min(dt_b, dt_opt), dt_opt from the fastest closing pair. Of order 1e8 steps per
 // encounter: the yardstick the default is checked against (tests/dem/test_dem_agreement).
 #pragma once

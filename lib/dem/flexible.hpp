@@ -1,4 +1,4 @@
-// The flexible (particle-resolved) encounter engine of MODEL.md section 5 (E16-E20):
+// The flexible (particle-resolved) encounter engine of docs/model.md section 5 (E16-E20):
 // the state every flexible integrator advances, the integrator interface, and the loop
 // that drives one over an encounter. Each integrator is its own class:
 //   explicit_paper.hpp  "explicit-paper", explicit Euler with the E19 step (the yardstick
@@ -85,7 +85,7 @@ std::unique_ptr<FlexibleIntegrator> make_flexible_integrator(const std::string& 
 // Advances st to t = duration with the integrator; the report of the run.
 DemReport run_flexible(FlexibleState& st, FlexibleIntegrator& integrator, double duration);
 
-// Undisturbed flow u = gammadot y e_z, omega = gammadot/2 e_x (MODEL.md section 1),
+// Undisturbed flow u = gammadot y e_z, omega = gammadot/2 e_x (docs/model.md section 1),
 // gammadot = 1, as a generalized velocity (6N).
 Eigen::VectorXd undisturbed_velocity(const std::vector<Vec3>& x);
 

@@ -1,6 +1,6 @@
 // "implicit" (the default): the two-stage Rosenbrock W-method ROS2 (Verwer, Spee, Blom &
 // Hundsdorfer 1999; gamma = 1 + 1/sqrt 2, L-stable, second order for any Jacobian
-// approximation) for the overdamped motion of MODEL.md E16-E18, with the stage matrix
+// approximation) for the overdamped motion of docs/model.md E16-E18, with the stage matrix
 // A = R - gamma h sym(J_c): J_c the analytic Jacobian of the colloidal forces, normal
 // stiffness only for pairs in contact. The hydrodynamics is re-evaluated at the stage
 // point. Embedded first-order error estimate (filtered through A) with step-size

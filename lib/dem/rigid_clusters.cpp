@@ -315,7 +315,7 @@ class RigidEngine {
     return h_new;
   }
 
-  // Pairs of different bodies at h <= 0 bond (unstrained springs, MODEL.md 4.3) and their
+  // Pairs of different bodies at h <= 0 bond (unstrained springs, docs/model.md 4.3) and their
   // bodies merge; the body frames restart at the lab frame of this configuration.
   bool form_contacts(const std::vector<Vec3>& x) {
     std::vector<std::pair<int, int>> formed;

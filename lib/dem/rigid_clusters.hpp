@@ -7,7 +7,7 @@
 // (in development)" has the measurements and the open questions.
 //
 // A population-B bond resists every relative motion of its two particles (JKR normal
-// force, two tangential springs, a torsional spring; MODEL.md 4.2-4.3), so a cluster of
+// force, two tangential springs, a torsional spring; docs/model.md 4.2-4.3), so a cluster of
 // bonded particles deforms only elastically, by load / stiffness, until a spring
 // yields. Below yield the clusters are integrated as rigid bodies: poses (centroid,
 // unit quaternion) advanced by the embedded Runge-Kutta pair of Dormand & Prince 5(4)

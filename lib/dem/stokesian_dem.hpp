@@ -1,4 +1,4 @@
-// The Stokesian-dynamics DEM of one encounter (MODEL.md section 5, E16-E20).
+// The Stokesian-dynamics DEM of one encounter (docs/model.md section 5, E16-E20).
 //
 // Overdamped motion (E16-E18): for every particle F^H + F^coll = 0 and T^H + T^coll = 0;
 // with E8 the generalized velocity V = [U; Omega] (6N) solves

@@ -1,5 +1,5 @@
 // Far-field pair mobility (Durlofsky, Brady & Bossis 1987, appendix) and the two-body
-// far-field resistance used to build the near-field correction. MODEL.md section 3.
+// far-field resistance used to build the near-field correction. docs/model.md section 3.
 #include "hydro/far_field.hpp"
 
 #include <algorithm>

@@ -1,11 +1,11 @@
 // Far-field (FTS, Rotne-Prager level with Faxen terms) pair mobility of Durlofsky,
 // Brady & Bossis, J. Fluid Mech. 180 (1987) appendix, and the near-field correction
-// (exact two-sphere resistance minus its two-body far-field part). MODEL.md section 3.
+// (exact two-sphere resistance minus its two-body far-field part). docs/model.md section 3.
 //
 // Mobility convention: (U - u_inf, Omega - Omega_inf, -E_inf) = M . (F, T, S) with F,
 // T, S the force, torque and stresslet exerted by the particles ON THE FLUID
 // (S = minus the particle stresslet of the bulk stress). The pair scalars are those of
-// MODEL.md section 3 with d from the responding particle to the source particle.
+// docs/model.md section 3 with d from the responding particle to the source particle.
 #pragma once
 #include <vector>
 
@@ -60,7 +60,7 @@ Eigen::MatrixXd cross_mobility(const std::vector<Eigen::Vector3d>& y0, const std
 
 // Near-field blocks of one pair at centre offset r = x_b - x_a (E8, near field): the
 // tabulated lubrication scalars at s = 2 + max(h, lubrication_cutoff) (frozen below the
-// cut-off, MODEL.md section 3), times the C2 taper between lubrication_full_gap and
+// cut-off, docs/model.md section 3), times the C2 taper between lubrication_full_gap and
 // lubrication_range, as resistance blocks in the per-particle [F, T, S] x [U, Omega, -E]
 // layout: aa (a's self block), ab (a's row, b's column; the (b, a) block is ab^T), bb.
 // The stresslet-strain part is left at zero unless p.stresslets. Returns false (blocks

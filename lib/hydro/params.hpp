@@ -1,4 +1,4 @@
-// Parameters of the Stokesian dynamics module (MODEL.md section 3). Internal units
+// Parameters of the Stokesian dynamics module (docs/model.md section 3). Internal units
 // (lib/core/units.hpp): length a, time 1/gammadot, force 6 pi mu a^2 gammadot, so that
 // by default radius = 1 and viscosity = 1/(6 pi).
 #pragma once
@@ -11,7 +11,7 @@ struct HydroParams {
   double radius = 1.0;
   // Fluid viscosity mu (internal units). Default 1/(6 pi), i.e. 6 pi mu a = 1.
   double viscosity = 1.0 / (6.0 * M_PI);
-  // Lubrication cut-off gap delta, in units of a (MODEL.md section 3: 0.1 nm / 500 nm).
+  // Lubrication cut-off gap delta, in units of a (docs/model.md section 3: 0.1 nm / 500 nm).
   // A pair with gap h < delta (including contacts, h < 0) uses the near-field
   // correction evaluated at h = delta.
   double lubrication_cutoff = 2e-4;

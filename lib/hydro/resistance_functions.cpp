@@ -1,4 +1,4 @@
-// Two-sphere resistance functions, equal spheres (lambda = 1). MODEL.md section 3.
+// Two-sphere resistance functions, equal spheres (lambda = 1). docs/model.md section 3.
 //
 // Each function F(s) is a power series F = pref * sum_{m in parity} c_m t^m, t = 2/s,
 // whose coefficients c_m follow from the Jeffrey & Onishi (1984, "JO") and Jeffrey

@@ -1,4 +1,4 @@
-// Two-sphere resistance functions for equal spheres (MODEL.md section 3), computed by
+// Two-sphere resistance functions for equal spheres (docs/model.md section 3), computed by
 // the project's own code:
 //   * far-field series in t = 2/s (s = r/a) whose coefficients come from the
 //     recurrence relations of Jeffrey & Onishi, J. Fluid Mech. 139 (1984) 261 (A, B, C

@@ -1,4 +1,4 @@
-// Stokesian dynamics of rigid bodies (MODEL.md section 3, E8, and section 5, E16-E18
+// Stokesian dynamics of rigid bodies (docs/model.md section 3, E8, and section 5, E16-E18
 // with every bonded cluster moving rigidly; docs/hydro.md "Rigid bodies").
 //
 // A body is a set of particles that moves rigidly (a body of one particle is a free

@@ -1,4 +1,4 @@
-// Grand resistance assembly and solvers (MODEL.md section 3, E8; section 5, E18).
+// Grand resistance assembly and solvers (docs/model.md section 3, E8; section 5, E18).
 //
 // Far field: the 11N x 11N grand mobility (Durlofsky, Brady & Bossis 1987) is stored in
 // the order [S (5N); FT (6N)] and Cholesky-factorised, M' = L L^T. With L =

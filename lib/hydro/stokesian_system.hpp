@@ -1,5 +1,5 @@
 // Stokesian dynamics of N equal spheres in the simple shear u_inf = gammadot y e_z
-// (MODEL.md section 3, E8; section 5, E16-E18). FTS level: grand resistance =
+// (docs/model.md section 3, E8; section 5, E16-E18). FTS level: grand resistance =
 // inverse of the far-field grand mobility (Durlofsky, Brady & Bossis 1987) plus, for
 // every pair inside the lubrication range, the exact two-sphere resistance minus its
 // two-body far-field part (Jeffrey & Onishi 1984; Jeffrey 1992), frozen at h = delta.
@@ -94,7 +94,7 @@ class StokesianSystem {
   Eigen::VectorXd undisturbed(double gammadot) const;
 
   // General linear flows u_inf(x) = G x (G = velocity gradient, G_ij = du_i/dx_j; the
-  // shear of MODEL.md is G(2,1) = gammadot). E_inf = sym(G) must be traceless.
+  // shear of docs/model.md is G(2,1) = gammadot). E_inf = sym(G) must be traceless.
   static Eigen::Matrix3d shear_gradient(double gammadot);
   Eigen::VectorXd R_FE_E(const Eigen::Matrix3d& G) const;
   Eigen::VectorXd undisturbed(const Eigen::Matrix3d& G) const;

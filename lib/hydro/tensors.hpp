@@ -1,4 +1,4 @@
-// Tensor forms of the pair blocks of Stokesian dynamics (MODEL.md section 3) and the
+// Tensor forms of the pair blocks of Stokesian dynamics (docs/model.md section 3) and the
 // one 5-component basis of symmetric traceless tensors used everywhere in the module.
 //
 // Basis: orthonormal with respect to A:B (so S:E = c(S).c(E) and every block of the
@@ -6,7 +6,7 @@
 //   c(S) = ( (sqrt3+1)/2 Sxx + (sqrt3-1)/2 Syy,  sqrt2 Sxy,
 //            (sqrt3-1)/2 Sxx + (sqrt3+1)/2 Syy,  sqrt2 Sxz,  sqrt2 Syz ).
 // Projecting a 3rd/4th-order tensor on this basis projects it onto symmetric traceless
-// tensors (the pitfall of MODEL.md section 3).
+// tensors (the pitfall of docs/model.md section 3).
 //
 // Block layout of one particle pair (alpha, beta), 11 x 11: rows [F(3), T(3), S(5)],
 // columns [U(3), Omega(3), E(5)] (resistance) or the transposed roles (mobility),

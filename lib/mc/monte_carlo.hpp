@@ -1,4 +1,4 @@
-// Monte Carlo solution of the population balance (MODEL.md section 2, E1-E7):
+// Monte Carlo solution of the population balance (docs/model.md section 2, E1-E7):
 // encounter frequencies, waiting times, exact pair choice, initial offsets,
 // the initial population, applying an encounter result, sub-volume doubling.
 // Internal units throughout (length a, time 1/gammadot).
@@ -12,7 +12,7 @@
 
 namespace shearagg::mc {
 
-// Pair frequency f_ij in internal units (1/time), MODEL.md E2, or a verification
+// Pair frequency f_ij in internal units (1/time), docs/model.md E2, or a verification
 // kernel (constant/sum/product, f_ij = K/DeltaV) when cfg.mc.kernel says so.
 struct Kernel {
   std::string kind = "encounter";

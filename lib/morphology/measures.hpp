@@ -1,4 +1,4 @@
-// Per-aggregate morphology (MODEL.md section 6): outer radius (E1), radius of gyration
+// Per-aggregate morphology (docs/model.md section 6): outer radius (E1), radius of gyration
 // (E21, point masses; plus the variant with the sphere self-term), coordination, trimer
 // angles (E22) and the inertia-equivalent ellipsoid (E23-E26). All lengths in units of
 // the primary radius a (internal length unit, core/units.hpp). docs/morphology.md.

@@ -1,5 +1,5 @@
-// Population (snapshot) statistics, MODEL.md section 6: <P>, monomer and dimer number
-// fractions, Sauter diameter d32 (E27), and the distributions of MODEL.md section 7
+// Population (snapshot) statistics, docs/model.md section 6: <P>, monomer and dimer number
+// fractions, Sauter diameter d32 (E27), and the distributions of docs/model.md section 7
 // (AR for P >= 5, <n_c> and <theta> against P). Lengths in units of a.
 #pragma once
 #include <cstdint>

@@ -1,4 +1,4 @@
-// The population's data model (MODEL.md section 2 and 4.3), in internal units
+// The population's data model (docs/model.md section 2 and 4.3), in internal units
 // (lengths in units of the primary radius a; see core/units.hpp).
 #pragma once
 #include <Eigen/Core>
@@ -10,8 +10,8 @@ namespace shearagg {
 
 using Vec3 = Eigen::Vector3d;
 
-// A pair of primary particles in JKR contact (MODEL.md 4.2). For population B it also
-// carries the Becker-Briesen spring state (MODEL.md 4.3) so that pre-stress survives
+// A pair of primary particles in JKR contact (docs/model.md 4.2). For population B it also
+// carries the Becker-Briesen spring state (docs/model.md 4.3) so that pre-stress survives
 // between encounters.
 struct Bond {
   int p = 0;  // local particle index within the aggregate, p < q

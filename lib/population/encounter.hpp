@@ -60,7 +60,7 @@ struct EncounterResult {
 EncounterResult read_encounter(const std::string& path);
 void write_encounter(const std::string& path, const EncounterResult& r);
 
-// Outcome from the members of the returned aggregates (MODEL.md section 5).
+// Outcome from the members of the returned aggregates (docs/model.md section 5).
 // `members_i`, `members_j`: sizes of the inputs; the returned aggregates must list
 // particles with their origin (0 = from i, 1 = from j) in `origin`.
 std::string classify_outcome(const std::vector<std::vector<int>>& origin_per_aggregate, int n_i, int n_j);

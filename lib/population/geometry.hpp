@@ -1,5 +1,5 @@
 // Geometry of one aggregate and the population statistics that the history table
-// records (MODEL.md E1 and E27). Internal units (lengths in units of a).
+// records (docs/model.md E1 and E27). Internal units (lengths in units of a).
 #pragma once
 #include <vector>
 

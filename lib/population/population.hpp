@@ -1,4 +1,4 @@
-// A population snapshot (MODEL.md section 2): the state of the Monte Carlo between
+// A population snapshot (docs/model.md section 2): the state of the Monte Carlo between
 // two encounters. In memory everything is in internal units (core/units.hpp); the
 // HDF5 file (docs/formats.md, "population snapshot") stores SI values.
 #pragma once

@@ -1,4 +1,4 @@
-// Benchmark of the colloidal force field (MODEL.md section 4): one aggregate of 200
+// Benchmark of the colloidal force field (docs/model.md section 4): one aggregate of 200
 // particles with 300 bonds (JKR contacts; population B: with springs), vdW between all
 // 19900 pairs (no cut-off, the default). Figures in docs/contact.md "Performance".
 #include <benchmark/benchmark.h>

@@ -12,11 +12,11 @@
 
 namespace shearagg::contact::testing {
 
-// MODEL.md table 1: a = 500 nm, gammadot = 10 1/s, mu = 1e-3 Pa s.
+// docs/model.md table 1: a = 500 nm, gammadot = 10 1/s, mu = 1e-3 Pa s.
 inline Units reference_units() { return Units::from_physical(500e-9, 10.0, 1e-3); }
 
 inline ContactModel reference_model(PopulationModel pop = PopulationModel::A, YieldRule yield = YieldRule::Reanchor) {
-  ContactParams p;  // defaults = MODEL.md table 1
+  ContactParams p;  // defaults = docs/model.md table 1
   p.population = pop;
   p.yield = yield;
   return make_model(p, reference_units());

@@ -1,4 +1,4 @@
-// The contact state machine of MODEL.md 4.2: approach through contact, compress, pull to
+// The contact state machine of docs/model.md 4.2: approach through contact, compress, pull to
 // rupture at h_po, re-approach; both force branches and the event-location helpers.
 #include <gtest/gtest.h>
 

@@ -22,11 +22,11 @@ double half_ulp_of_print(double printed, int sig_digits) {
   return 0.5 * mag + 1e-12 * std::fabs(printed);
 }
 
-// ---- MODEL.md section 4.2 reference values (default parameters of MODEL.md table 1) ----
+// ---- docs/model.md section 4.2 reference values (default parameters of docs/model.md table 1) ----
 TEST(ContactReference, DerivedJkrConstantsMatchModelMd42) {
   const Units u = reference_units();
   const ContactModel m = reference_model();
-  // MODEL.md section 4.2: F_adh = 1.10741e-8 N, b0 = 15.4168 nm, b0^2/a = 0.475355 nm, h_po = 0.125763 nm.
+  // docs/model.md section 4.2: F_adh = 1.10741e-8 N, b0 = 15.4168 nm, b0^2/a = 0.475355 nm, h_po = 0.125763 nm.
   EXPECT_NEAR(m.f_adh * u.force, 1.10741e-8, half_ulp_of_print(1.10741e-8, 6));
   EXPECT_NEAR(m.b0 * u.length * 1e9, 15.4168, half_ulp_of_print(15.4168, 6));
   EXPECT_NEAR(m.h_scale * u.length * 1e9, 0.475355, half_ulp_of_print(0.475355, 6));
@@ -34,7 +34,7 @@ TEST(ContactReference, DerivedJkrConstantsMatchModelMd42) {
 }
 
 TEST(ContactReference, GapOfLoadTableMatchesModelMd42) {
-  // MODEL.md section 4.2, table "F/F_adh -> h (nm)", computed there from E10-E12 with the
+  // docs/model.md section 4.2, table "F/F_adh -> h (nm)", computed there from E10-E12 with the
   // default parameters.
   const Units u = reference_units();
   const ContactModel m = reference_model();
@@ -57,7 +57,7 @@ TEST(ContactReference, GapOfLoadTableMatchesModelMd42) {
 }
 
 TEST(ContactReference, VanDerWaalsTableMatchesModelMd42) {
-  // MODEL.md section 4.2, table "h (nm) -> F_vdw (N)", computed there from E9 with the
+  // docs/model.md section 4.2, table "h (nm) -> F_vdw (N)", computed there from E9 with the
   // default parameters. 6 significant digits printed.
   const Units u = reference_units();
   const ContactModel m = reference_model();
@@ -150,7 +150,7 @@ TEST(ContactJkr, SlopeMatchesFiniteDifferences) {
 }
 
 TEST(ContactVdw, ForceIsMinusEnergyGradientOnFirstBranch) {
-  // Branch 1 of g is the derivative of the classical energy -A a/(12 u (1 + 1.77 p)) (MODEL.md
+  // Branch 1 of g is the derivative of the classical energy -A a/(12 u (1 + 1.77 p)) (docs/model.md
   // 4.1): F = -dW/dh. Central differences with step 1e-5 u: truncation ~1e-10 relative.
   const ContactModel m = reference_model();
   const double p_to_h = m.lambda / (2 * M_PI);
@@ -176,7 +176,7 @@ TEST(ContactVdw, SlopeMatchesFiniteDifferencesOnBothBranches) {
 }
 
 TEST(ContactVdw, BranchesAndJumpAtPEqualsOne) {
-  // The force jumps by ~3.6 percent at p = 1 (MODEL.md 4.1): g(1-) = 4.54/2.77^2 = 0.591705,
+  // The force jumps by ~3.6 percent at p = 1 (docs/model.md 4.1): g(1-) = 4.54/2.77^2 = 0.591705,
   // g(1+) = 0.98 - 0.434 + 0.0674 = 0.6134.
   EXPECT_NEAR(vdw_retardation(1.0), 4.54 / (2.77 * 2.77), 1e-15);
   EXPECT_NEAR(vdw_retardation(std::nextafter(1.0, 2.0)), 0.6134, 1e-12);
@@ -185,7 +185,7 @@ TEST(ContactVdw, BranchesAndJumpAtPEqualsOne) {
 }
 
 TEST(ContactVdw, VdwAtContactIsAboutMinus134Adhesion) {
-  // MODEL.md 4.2: vdW at h = 0 is about -1.34 F_adh (the discontinuity at formation).
+  // docs/model.md 4.2: vdW at h = 0 is about -1.34 F_adh (the discontinuity at formation).
   const ContactModel m = reference_model();
   EXPECT_NEAR(vdw_force(m, 0.0).force / m.f_adh, -1.34, 0.005);
 }

@@ -104,7 +104,7 @@ TEST(ContactParams, FromRunConfig) {
   EXPECT_EQ(p.youngs_modulus, 1e9);
   EXPECT_EQ(p.vdw_cutoff, 4e-7);
   EXPECT_EQ(p.k_t, 2e-5);
-  EXPECT_EQ(p.k_phi, 9.2e-18);  // schema default = MODEL.md table 1
+  EXPECT_EQ(p.k_phi, 9.2e-18);  // schema default = docs/model.md table 1
   const RunConfig d = parse_config(nlohmann::json{{"config_version", 1}}, "test");
   const ContactParams q = params_from_config(d);
   EXPECT_EQ(q.population, PopulationModel::A);

@@ -1,4 +1,4 @@
-// Population B bond springs (MODEL.md 4.3, E13-E15): invariance, energy consistency, twist,
+// Population B bond springs (docs/model.md 4.3, E13-E15): invariance, energy consistency, twist,
 // yield, momentum balance, and the mapping to the population's Bond.
 #include <gtest/gtest.h>
 
@@ -162,7 +162,7 @@ TEST(ContactSprings, ForcesAndTorquesAreMinusEnergyGradient) {
     const SpringStrain e = spring_strain(m, b.x[1] - b.x[0], b.pair().spring);
     const double xm = std::max(e.xi_ab.norm(), e.xi_ba.norm());
     // E13-E14 omit the factors n.u = sqrt(1 - |xi|^2/L^2) (relative |xi|^2/(2 L^2)) and use the
-    // lever L instead of r (relative |h|/r) that the exact gradient has (MODEL.md 4.3). Bounds,
+    // lever L instead of r (relative |h|/r) that the exact gradient has (docs/model.md 4.3). Bounds,
     // per force: 2 k_t xm (|h|/r + xm^2/L^2); per torque: L k_t xm * xm^2/L^2; with 10 percent
     // margin. The central differences (step 1e-5 on scales >= 1) add ~1e-10 relative:
     // 1e-8 * k_t absolute covers it.

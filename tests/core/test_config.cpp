@@ -1,4 +1,4 @@
-// Configuration: schema defaults (MODEL.md table 1), unknown keys, types, ranges.
+// Configuration: schema defaults (docs/model.md table 1), unknown keys, types, ranges.
 #include <gtest/gtest.h>
 
 #include "core/config.hpp"
@@ -24,7 +24,7 @@ std::string config_error(json doc) {
 
 TEST(Config, DefaultsAreTheReferenceRunOfModelTable1) {
   const RunConfig c = parse_config(minimal(), "test.json");
-  // MODEL.md section 1, table 1.
+  // docs/model.md section 1, table 1.
   EXPECT_DOUBLE_EQ(c.system.radius, 500e-9);
   EXPECT_DOUBLE_EQ(c.system.volume_fraction, 1e-4);
   EXPECT_EQ(c.system.n0, 200);
@@ -49,7 +49,7 @@ TEST(Config, DefaultsAreTheReferenceRunOfModelTable1) {
   EXPECT_EQ(c.population, "A");
   EXPECT_EQ(c.mc.orientation, "keep");
   EXPECT_EQ(c.springs.yield, "reanchor");
-  // Internal units (MODEL.md section 1): force 6 pi mu a^2 gammadot = 4.712e-14 N.
+  // Internal units (docs/model.md section 1): force 6 pi mu a^2 gammadot = 4.712e-14 N.
   EXPECT_NEAR(c.units().force, 6 * M_PI * 1e-3 * 25e-14 * 10, 1e-27);
 }
 

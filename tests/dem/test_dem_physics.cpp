@@ -1,5 +1,5 @@
-// Physics checks of the Stokesian DEM (MODEL.md section 5), each against an
-// independent value: the undisturbed flow, the JKR equilibrium gap of MODEL.md 4.2,
+// Physics checks of the Stokesian DEM (docs/model.md section 5), each against an
+// independent value: the undisturbed flow, the JKR equilibrium gap of docs/model.md 4.2,
 // the rigid-doublet motion from the rigid-body solver of lib/hydro, exact symmetry
 // between populations A and B for monomers, and conservation.
 #include <gtest/gtest.h>
@@ -19,7 +19,7 @@ using namespace shearagg::testing;
 
 namespace {
 dem::DemSettings settings(const RunConfig& cfg) { return dem::DemSettings::from_config(cfg); }
-// h(F = 0) of MODEL.md 4.2 for the default parameters: -0.31690 nm, a = 500 nm.
+// h(F = 0) of docs/model.md 4.2 for the default parameters: -0.31690 nm, a = 500 nm.
 constexpr double kJkrZeroLoadGap = -0.31690e-9 / 500e-9;
 }  // namespace
 

@@ -1,7 +1,7 @@
 // Two-sphere resistance functions against independent values: the tables of
 // A. J. K. Townsend (2023; Lamb's method + near-field asymptotics), copied to
 // tests/data/hydro/two_sphere_resistance_*_lambda1.txt, and the near-field
-// asymptotic forms and cut-off values quoted in MODEL.md section 3.
+// asymptotic forms and cut-off values quoted in docs/model.md section 3.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,7 +26,7 @@ bool is_family(int f, std::initializer_list<Family> fs) {
 bool asymptotic_row(double s) { return s > 2.004 && s < 2.021; }
 }  // namespace
 
-// MODEL.md requirement: relative error <= 1e-4 for s >= 2.5, every function.
+// docs/model.md requirement: relative error <= 1e-4 for s >= 2.5, every function.
 TEST(ResistanceFunctions, ExactTableFarRange) {
   const auto rows = read_rows("two_sphere_resistance_exact_lambda1.txt");
   ASSERT_GT(rows.size(), 70u);
@@ -44,7 +44,7 @@ TEST(ResistanceFunctions, ExactTableFarRange) {
   EXPECT_GT(n, 400);  // 21 rows x 22 functions
 }
 
-// MODEL.md requirement: A, B, C functions to 1e-3 relative over 2.0001 <= s < 2.5
+// docs/model.md requirement: A, B, C functions to 1e-3 relative over 2.0001 <= s < 2.5
 // (rows where the reference is itself exact to better than that).
 TEST(ResistanceFunctions, ExactTableNearRangeABC) {
   const auto rows = read_rows("two_sphere_resistance_exact_lambda1.txt");
@@ -82,7 +82,7 @@ TEST(ResistanceFunctions, ExactTableNearRangeGHM) {
   }
 }
 
-// The reference rows 2.005 <= s <= 2.02 reproduce the MODEL.md near-field asymptotic
+// The reference rows 2.005 <= s <= 2.02 reproduce the docs/model.md near-field asymptotic
 // forms (to their printed 6 digits), i.e. they are the O(xi)-truncated forms, not
 // exact values. There our series (which keeps the O(xi) terms) may differ by the
 // neglected term, O(xi) = O(0.02); we require agreement to 1e-2 for A, B, C.
@@ -107,7 +107,7 @@ TEST(ResistanceFunctions, ReferenceRowsNearContactAreTheAsymptoticForms) {
   EXPECT_EQ(checked, 6);
 }
 
-// Near-field asymptotic forms of MODEL.md section 3 (Kim & Karrila scaling) at
+// Near-field asymptotic forms of docs/model.md section 3 (Kim & Karrila scaling) at
 // xi = 1e-5 and 1e-4, where their neglected O(xi) terms are below 1e-4 relative.
 TEST(ResistanceFunctions, NearFieldAsymptoticForms) {
   for (double xi : {1e-5, 1e-4}) {
@@ -181,7 +181,7 @@ TEST(ResistanceFunctions, LubricationTableBelow2001UsesFarFieldAt2001) {
   EXPECT_EQ(n, 12 * 11);  // 6 separations x (11, 12) x 11 families
 }
 
-// MODEL.md section 3: at the cut-off s = 2.0002 the lubrication part has
+// docs/model.md section 3: at the cut-off s = 2.0002 the lubrication part has
 // X11A = 1250.69, X12A = -1250.68 (quoted to 6 digits: tolerance 1e-5 relative).
 TEST(ResistanceFunctions, LubricationAtCutoff) {
   const PairScalars L = lubrication_scalars(2.0002);
@@ -215,7 +215,7 @@ TEST(ResistanceFunctions, BadSeparationIsAnError) {
 // Measured worst: 1.0e-7 of max(|value|, 1e-3), near s = 4.4 where the scalars are
 // ~1e-3 while exact and two-body far field are O(1) each, so the direct difference
 // itself carries ~1e-10 of round-off. Bound 2e-7 of max(|value|, 1e-3) (the floor is
-// 1e-3 of the isolated-sphere value): 500x below the 1e-4 accuracy MODEL.md asks of the
+// 1e-3 of the isolated-sphere value): 500x below the 1e-4 accuracy docs/model.md asks of the
 // functions.
 TEST(ResistanceFunctions, LubricationTableInterpolation) {
   double worst = 0;

@@ -1,6 +1,6 @@
 // StokesianSystem against analytic single-sphere results, the Lamb's-method two-sphere
 // mobility table (tests/data/hydro/two_sphere_mobility_lamb_equal.txt), and the
-// HYDROLIB rigid-chain and doublet friction coefficients quoted in MODEL.md section 3.
+// HYDROLIB rigid-chain and doublet friction coefficients quoted in docs/model.md section 3.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -131,7 +131,7 @@ Eigen::MatrixXd rigid_friction(const StokesianSystem& sys) {
 }
 }  // namespace
 
-// Rigid chain of 6 touching spheres along x (HYDROLIB values of MODEL.md section 3, in
+// Rigid chain of 6 touching spheres along x (HYDROLIB values of docs/model.md section 3, in
 // units of 6 pi mu a and 8 pi mu a^3 about the chain centre): along 2.1925, across
 // 2.8646, spin about the axis 4.956, rotation across 47.36; FTS SD within 1 percent.
 // "Touching" = gap at the lubrication cut-off delta (the contact state of the DEM).
@@ -158,7 +158,7 @@ TEST(RigidClusters, ChainOfSixFriction) {
 }
 
 // Rigid touching doublet: drag 0.6453 x 6 pi mu a per sphere along the axis, 0.7247
-// across (MODEL.md section 3); 1 percent as for the chain.
+// across (docs/model.md section 3); 1 percent as for the chain.
 TEST(RigidClusters, DoubletDrag) {
   StokesianSystem sys;
   sys.set_positions({V3(0, 0, 0), V3(2.0 + sys.params().lubrication_cutoff, 0, 0)});

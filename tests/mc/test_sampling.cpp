@@ -1,4 +1,4 @@
-// Exact checks of the Monte Carlo (MODEL.md section 2): first waiting time,
+// Exact checks of the Monte Carlo (docs/model.md section 2): first waiting time,
 // offset distribution E7, pair choice E5-E6. Goodness-of-fit tests with fixed seeds;
 // each states its significance level. With fixed seeds the tests are
 // deterministic; the significance says how unlikely a failure of a correct
@@ -45,7 +45,7 @@ TEST(MonteCarlo, TotalFrequencyOfMonodisperseStartIsExact) {
   const RunConfig cfg = config_with({{"system", {{"n0", 50}}}});
   const Population pop = mc::initial_population(cfg);
   const mc::PairRates rates(pop.aggregates, mc::Kernel::from_config(cfg), pop.delta_v);
-  // MODEL.md section 2: f_tot = N0(N0-1)/2 (4/3) gammadot (2a)^3 / DeltaV, eps = 1.
+  // docs/model.md section 2: f_tot = N0(N0-1)/2 (4/3) gammadot (2a)^3 / DeltaV, eps = 1.
   const double n0 = 50;
   const double expected = n0 * (n0 - 1) / 2 * (4.0 / 3.0) * 8.0 / pop.delta_v;
   EXPECT_NEAR(rates.total(), expected, 1e-12 * expected);
@@ -54,7 +54,7 @@ TEST(MonteCarlo, TotalFrequencyOfMonodisperseStartIsExact) {
 }
 
 TEST(MonteCarlo, MeanFirstWaitingTimeIsPiOver4N0Minus1GammadotPhi) {
-  // MODEL.md section 2: <dt_1> = pi / (4 (N0 - 1) gammadot phi), internal gammadot = 1.
+  // docs/model.md section 2: <dt_1> = pi / (4 (N0 - 1) gammadot phi), internal gammadot = 1.
   const int n0 = 100;
   const double phi = 1e-4;
   const int runs = 20000;

@@ -1,6 +1,6 @@
 // An ensemble of Monte Carlo runs with the verification kernels (constant, sum,
 // product; mc.kernel, with the 'merge' stand-in outcome) against the analytic
-// solutions of Smoluchowski's equation quoted in MODEL.md section 2.
+// solutions of Smoluchowski's equation quoted in docs/model.md section 2.
 // Concentrations are compared as c/c0 with c0 = N0/DeltaV_0, so sub-volume
 // doublings (which keep concentrations) are part of what is tested.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The mass-size fit (MODEL.md E28): exact recovery without noise, the OLS formulas on a
+// The mass-size fit (docs/model.md E28): exact recovery without noise, the OLS formulas on a
 // hand-computed case, and coverage of the bootstrap intervals on data drawn from a known
 // power law with noise (seeded trials); the selection of the fitted aggregates (FitInputs).
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Per-aggregate measures (MODEL.md E1, E21-E26) against values computed by hand, exact
+// Per-aggregate measures (docs/model.md E1, E21-E26) against values computed by hand, exact
 // invariances, and validation errors. Units of a throughout (a = 1, contact spacing 2).
 //
 // Tolerances: the measures are sums of O(P) terms of size O(P^2) followed by sqrt/asin and

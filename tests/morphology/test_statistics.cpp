@@ -1,4 +1,4 @@
-// Snapshot statistics (MODEL.md E27 and the section 7 distributions) against hand values.
+// Snapshot statistics (docs/model.md E27 and the section 7 distributions) against hand values.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -4,7 +4,7 @@
     test_workflow.py CHECK --source SRC --bin TOOLS --work DIR
 CHECK is one of
   dryrun   dry runs of config/quick.yaml (the embedded default), config/reference.yaml and the
-           SLURM profile; the reference run's config resolves to MODEL.md table 1
+           SLURM profile; the reference run's config resolves to docs/model.md table 1
   lint     snakemake --lint reports nothing
   schema   bad configs are rejected at start with a message naming the file and the key
   e2e      tiny end-to-end run with the ballistic resolver (tiny_ballistic.yaml)
@@ -94,7 +94,7 @@ def t_dryrun(c):
     ref = os.path.join(c.src, "config", "reference.yaml")
     p = c.smk(d, ref, ["-n", "--profile", os.path.join(c.src, "workflow", "profiles", "slurm")])
     check("segment" in p.stdout + p.stderr, "dry run with the SLURM profile plans no segment")
-    # The reference run resolves to MODEL.md table 1 (run only the run_config jobs).
+    # The reference run resolves to docs/model.md table 1 (run only the run_config jobs).
     c.smk(d, ref, ["results/reference/A/r0/config.json", "results/reference/B/r2/config.json"])
     n_seg = None
     for pop, k in (("A", 0), ("B", 2)):
@@ -104,7 +104,7 @@ def t_dryrun(c):
         s = doc["system"]
         table1 = {"radius": 5e-7, "volume_fraction": 1e-4, "n0": 200, "shear_rate": 10.0, "viscosity": 1e-3}
         for key, v in table1.items():
-            check(math.isclose(s[key], v, rel_tol=1e-12), f"reference config system.{key} = {s[key]}, MODEL.md: {v}")
+            check(math.isclose(s[key], v, rel_tol=1e-12), f"reference config system.{key} = {s[key]}, docs/model.md: {v}")
         check(doc["dem"]["n_rot"] == 8 and math.isclose(doc["dem"]["dt_base"], 1e-7), "reference dem defaults")
         check(math.isclose(doc["interactions"]["hamaker"], 0.97e-20), "reference hamaker")
         # The tools accept the written config (same schema).

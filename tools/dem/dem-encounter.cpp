@@ -1,4 +1,4 @@
-// dem-encounter: resolve one Monte Carlo event (MODEL.md section 5).
+// dem-encounter: resolve one Monte Carlo event (docs/model.md section 5).
 #include <cmath>
 
 #include "core/atomic_file.hpp"
@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   using namespace shearagg;
   CLI::App app{
       "dem-encounter: simulate one encounter between the event's two aggregates and write the result.\n"
-      "Models: stokesian (Stokesian-dynamics DEM, MODEL.md section 5; the default of the config),\n"
+      "Models: stokesian (Stokesian-dynamics DEM, docs/model.md section 5; the default of the config),\n"
       "ballistic (straight streamline, rigid sticking at first contact), merge (verification stand-in).\n"
       "Integrators of the stokesian model: implicit (default, ROS2 with error control and contact event\n"
       "location) or explicit-paper (explicit Euler with the E19 step; the published reference).\n"

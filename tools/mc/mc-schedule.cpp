@@ -1,4 +1,4 @@
-// mc-schedule: draw the next Monte Carlo event (MODEL.md E2-E7) from a snapshot.
+// mc-schedule: draw the next Monte Carlo event (docs/model.md E2-E7) from a snapshot.
 #include "core/atomic_file.hpp"
 #include "core/config.hpp"
 #include "mc/monte_carlo.hpp"

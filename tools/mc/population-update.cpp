@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   using namespace shearagg;
   CLI::App app{
       "population-update: create the initial population (--init) or apply one encounter result.\n"
-      "--init: N0 monomers, DeltaV = N0 (4/3) pi a^3 / phi (MODEL.md section 2).\n"
+      "--init: N0 monomers, DeltaV = N0 (4/3) pi a^3 / phi (docs/model.md section 2).\n"
       "Update: replaces the event's pair by the aggregates the encounter returns, advances time by the\n"
       "waiting time, doubles DeltaV and clones every aggregate when N_a < doubling_threshold * N0, and\n"
       "appends a history row. Refuses an encounter result that does not match the event and snapshot."};

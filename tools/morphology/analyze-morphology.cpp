@@ -1,4 +1,4 @@
-// analyze-morphology: per-aggregate morphology (MODEL.md E1, E21-E26) and snapshot
+// analyze-morphology: per-aggregate morphology (docs/model.md E1, E21-E26) and snapshot
 // statistics (E27, section 7 distributions) of a population snapshot, an encounter
 // result or a plain-text aggregate list. docs/morphology.md.
 

@@ -1,4 +1,4 @@
-// fit-fractal: mass-size law P = k_f (Rg/a)^d_f (MODEL.md E28) fitted on the aggregates
+// fit-fractal: mass-size law P = k_f (Rg/a)^d_f (docs/model.md E28) fitted on the aggregates
 // with P >= --min-size from snapshots every --every encounter events, across
 // realizations; percentile-bootstrap 95 % intervals over aggregates and over
 // realizations. The selection lives in morphology/fit_inputs.hpp, the fit in

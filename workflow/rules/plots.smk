@@ -1,4 +1,4 @@
-# The eight figures of MODEL.md section 7, PNG and PDF, under results/<run>/figures/.
+# The eight figures of docs/model.md section 7, PNG and PDF, under results/<run>/figures/.
 
 rule figure:
     input:

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The eight figures of MODEL.md section 7 (PNG and PDF, both written atomically).
+"""The eight figures of docs/model.md section 7 (PNG and PDF, both written atomically).
 
 Usage: figures.py FIGURE --png OUT.png --pdf OUT.pdf [--histories CSV...] [--morph CSV...]
                   [--snapshots H5...] [--fits JSON...] [options]

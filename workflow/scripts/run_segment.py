@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Run one segment of the Monte Carlo chain: events [start, end) of one realization.
 
-Every event is three calls of the shearagg executables (MODEL.md section 2 and 5):
+Every event is three calls of the shearagg executables (docs/model.md section 2 and 5):
     mc-schedule       --config C --snapshot S_n --out work/ev_n.json
     dem-encounter     --config C --snapshot S_n --event ev_n.json --out work/enc_n.h5
     population-update --config C --snapshot S_n --event ev_n.json --encounter enc_n.h5 --out work/e_{n+1}.h5
