@@ -42,11 +42,13 @@ struct DemSettings {
   double dt_max = 0.25;                 // largest implicit step (1/gammadot)
   double dt_min = 1e-13;                // step-size floor: below it the run stops (numerical failure)
   double min_gap = -0.02;               // sanity bound on the gap of any pair (units of a): runaway overlap
-  // Implicit integrator, experimental (docs/dem.md "Cost of restructuring"): the local
-  // error tolerance is multiplied by this within 0.05/gammadot after a spring yield.
-  double yield_tol_factor = 1.0;
-  // ... and by this while a pair not in contact is closer than 0.05 a (a contact run-in).
-  double run_in_tol_factor = 1.0;
+  // Implicit integrator (docs/dem.md "Restructuring events"): the local error tolerance
+  // is multiplied by yield_tol_factor within 0.05/gammadot after a spring yield, and by
+  // run_in_tol_factor while a pair not in contact is closer than 0.05 a (a contact
+  // run-in): both are contracting transients whose errors decay with them. 1 and 1
+  // restore the uniform tolerance.
+  double yield_tol_factor = 10.0;
+  double run_in_tol_factor = 10.0;
   // dem.integrator = "rigid": a body takes the shape of its quasi-static deformation
   // when that exceeds this somewhere (units of a; docs/dem.md "Rigid clusters").
   double rigid_reshape_tol = 0.005;

@@ -66,6 +66,7 @@ int main(int argc, char** argv) {
       RunOverrides o;
       o.tol = 1e-6;
       o.far_field_refresh = 0;
+      o.yield_tol_factor = o.run_in_tol_factor = 1;  // the yardstick: one tight tolerance throughout
       return write(dir, mode == "yardstick" ? yardstick_cases() : golden_cases(), o, argc > 3 ? argv[3] : "");
     }
     if (mode == "yardstick-from-snapshot" && argc > 6) {
@@ -88,6 +89,7 @@ int main(int argc, char** argv) {
       RunOverrides o;
       o.tol = 1e-6;
       o.far_field_refresh = 0;
+      o.yield_tol_factor = o.run_in_tol_factor = 1;  // the yardstick: one tight tolerance throughout
       return write(dir, {c}, o, "");
     }
     if (mode == "compare") {
@@ -97,8 +99,8 @@ int main(int argc, char** argv) {
       o.far_field_refresh = arg_or(argc, argv, 5, -1);
       const std::string filter = argc > 6 ? argv[6] : "";
       if (argc > 7 && std::string(argv[7]) != "-") o.coupling = argv[7];
-      o.yield_tol_factor = arg_or(argc, argv, 8, 1.0);
-      o.run_in_tol_factor = arg_or(argc, argv, 9, 1.0);
+      o.yield_tol_factor = arg_or(argc, argv, 8, -1);
+      o.run_in_tol_factor = arg_or(argc, argv, 9, -1);
       std::printf("| case | N | stored steps | steps (rejected) | wall (s) | same graph | bonds | max final \\|dx\\| (a) | notes |\n");
       std::printf("|---|---|---|---|---|---|---|---|---|\n");
       std::vector<fs::path> files;

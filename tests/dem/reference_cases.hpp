@@ -169,8 +169,8 @@ struct RunOverrides {
   double tol = -1;               // < 0: the configuration's default
   double far_field_refresh = -1; // < 0: the configuration's default
   std::string coupling;          // hydrodynamics.far_field_coupling; empty: the default
-  double yield_tol_factor = 1.0; // DemSettings::yield_tol_factor
-  double run_in_tol_factor = 1.0; // DemSettings::run_in_tol_factor
+  double yield_tol_factor = -1;  // DemSettings::yield_tol_factor; < 0: the default
+  double run_in_tol_factor = -1; // DemSettings::run_in_tol_factor; < 0: the default
 };
 
 inline StoredResult run_case(const ReferenceCase& c, const RunOverrides& o, dem::DemReport* rep_out = nullptr,
@@ -181,8 +181,8 @@ inline StoredResult run_case(const ReferenceCase& c, const RunOverrides& o, dem:
   dem::DemSettings s = dem::DemSettings::from_config(cfg);
   if (!o.integrator.empty()) s.integrator = o.integrator;
   if (o.tol > 0) s.tol = o.tol;
-  s.yield_tol_factor = o.yield_tol_factor;
-  s.run_in_tol_factor = o.run_in_tol_factor;
+  if (o.yield_tol_factor > 0) s.yield_tol_factor = o.yield_tol_factor;
+  if (o.run_in_tol_factor > 0) s.run_in_tol_factor = o.run_in_tol_factor;
   auto sys = make_system(c.xi, c.xj, cfg.springs_enabled());
   const dem::DemReport rep = dem::simulate(sys, c.duration, cfg, s);
   if (rep_out) *rep_out = rep;
@@ -194,7 +194,9 @@ inline StoredResult run_case(const ReferenceCase& c, const RunOverrides& o, dem:
   r.settings = {{"integrator", s.integrator},
                 {"tol", s.tol},
                 {"far_field_refresh", cfg.hydro.far_field_refresh},
-                {"far_field_coupling", cfg.hydro.far_field_coupling}};
+                {"far_field_coupling", cfg.hydro.far_field_coupling},
+                {"yield_tol_factor", s.yield_tol_factor},
+                {"run_in_tol_factor", s.run_in_tol_factor}};
   r.diagnostics = rep.to_json();
   r.diagnostics.erase("wall_seconds");
   return r;
