@@ -3,6 +3,7 @@
 // meeting a monomer: its rate grows as R_ij^3).
 // Usage: bench_dem_population SNAPSHOT.h5 AGGREGATE_ID [integrator=implicit] [fraction=1] [tol=config]
 //                             [far_field_refresh=config] [far_field_coupling=config]
+//                             [yield_tol_factor] [run_in_tol_factor]   ("-": the default)
 // Placement: E7 offset (0.2, 0.35) R_ij, 5 R_ij upstream; orientation as stored.
 // fraction < 1 simulates that fraction of the E20 duration and extrapolates linearly
 // (marked ~). Prints one Markdown row; the diagnostics go to stderr.
@@ -34,12 +35,14 @@ int main(int argc, char** argv) {
       return 2;
     }
     nlohmann::json extra = nlohmann::json::object();
-    if (argc > 6) extra["hydrodynamics"]["far_field_refresh"] = std::atof(argv[6]);
-    if (argc > 7) extra["hydrodynamics"]["far_field_coupling"] = argv[7];
+    if (argc > 6 && std::string(argv[6]) != "-") extra["hydrodynamics"]["far_field_refresh"] = std::atof(argv[6]);
+    if (argc > 7 && std::string(argv[7]) != "-") extra["hydrodynamics"]["far_field_coupling"] = argv[7];
     const RunConfig cfg = testing::dem_config(pop.population_label, extra);
     dem::DemSettings s = dem::DemSettings::from_config(cfg);
     s.integrator = integrator;
-    if (argc > 5) s.tol = std::atof(argv[5]);
+    if (argc > 5 && std::string(argv[5]) != "-") s.tol = std::atof(argv[5]);
+    if (argc > 8 && std::string(argv[8]) != "-") s.yield_tol_factor = std::atof(argv[8]);
+    if (argc > 9 && std::string(argv[9]) != "-") s.run_in_tol_factor = std::atof(argv[9]);
     Aggregate mono;
     mono.x = {Vec3::Zero()};
     const double R = outer_radius(*big) + 1.0;
@@ -69,8 +72,9 @@ int main(int argc, char** argv) {
     std::string oc;
     dem::split_components(sys, &oc);
     const char* mark = fraction < 1 ? "~" : "";
-    std::printf("| %s | %d + 1 | %s, tol %g, refresh %g, %s | %s | %s%.0f | %ld | %s%.1f |\n", pop.population_label.c_str(),
-                big->size(), integrator.c_str(), s.tol, cfg.hydro.far_field_refresh, cfg.hydro.far_field_coupling.c_str(),
+    std::printf("| %s | %d + 1 | %s, tol %g (x%g yields, x%g run-ins), refresh %g, %s | %s | %s%.0f | %ld | %s%.1f |\n",
+                pop.population_label.c_str(), big->size(), integrator.c_str(), s.tol, s.yield_tol_factor,
+                s.run_in_tol_factor, cfg.hydro.far_field_refresh, cfg.hydro.far_field_coupling.c_str(),
                 fraction < 1 ? "(partial)" : oc.c_str(), mark, rep.steps / fraction, rep.far_field_builds, mark,
                 rep.wall_seconds / fraction);
   } catch (const std::exception& e) {
