@@ -117,7 +117,8 @@ std::vector<Aggregate> split_components(const EncounterSystem& sys, std::string*
     if (b.p > b.q) {
       std::swap(b.p, b.q);
       std::swap(b.rod_p, b.rod_q);
-      b.torsion = -b.torsion;  // phi_pq = -phi_qp (twist of q relative to p about n_pq)
+      // The torsion stays: by E15 phi accumulates (Omega_q - Omega_p) . n_pq, and swapping
+      // the ends flips both factors (as lib/contact reads it, ForceField::add_bonds).
     }
     out[static_cast<size_t>(c)].bonds.push_back(b);
   }

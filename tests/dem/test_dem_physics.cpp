@@ -231,3 +231,23 @@ TEST(DemPhysics, NumericalFailuresStopWithADiagnostic) {
     EXPECT_NE(std::string(e.what()).find("collapsed"), std::string::npos) << e.what();
   }
 }
+
+TEST(DemPhysics, ABondGivenWithItsEndsSwappedKeepsItsTorsion) {
+  // E15: phi accumulates (Omega_b - Omega_a) . n_ab; swapping a and b flips both factors,
+  // so a bond stored as (q, p) carries the same torsion as (p, q), with its rods swapped.
+  auto sys = make_system({Vec3(0, 0, -1), Vec3(0, 0, 1)}, {}, true);
+  ASSERT_EQ(sys.bonds.size(), 1u);
+  Bond b = sys.bonds[0];
+  b.torsion = 0.05;
+  std::swap(b.p, b.q);
+  std::swap(b.rod_p, b.rod_q);
+  sys.bonds = {b};
+  std::string outcome;
+  const auto parts = dem::split_components(sys, &outcome);
+  ASSERT_EQ(parts.size(), 1u);
+  ASSERT_EQ(parts[0].bonds.size(), 1u);
+  EXPECT_EQ(parts[0].bonds[0].p, 0);
+  EXPECT_EQ(parts[0].bonds[0].q, 1);
+  EXPECT_EQ(parts[0].bonds[0].torsion, 0.05);
+  EXPECT_EQ(parts[0].bonds[0].rod_p, b.rod_q);
+}
