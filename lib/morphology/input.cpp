@@ -27,8 +27,14 @@ LoadedInput load_aggregates(const std::string& path, const LoadOptions& opt) {
     if (!is_hdf5_file(path)) {
       fmt = InputFormat::Text;
     } else {
-      const h5::Group root = h5::open_file(path);
-      const std::string f = root.has_attr("format") ? root.attr_string("format") : "";
+      // The sniff reads a string attribute: first in a forked child (h5::probe_read), since
+      // a corrupted one can crash HDF5 1.10 itself (the readers below guard their own reads).
+      auto sniff = [&] {
+        const h5::Group root = h5::open_file(path);
+        return root.has_attr("format") ? root.attr_string("format") : std::string();
+      };
+      h5::probe_read(path, [&] { (void)sniff(); });
+      const std::string f = sniff();
       if (f == "shearagg-population")
         fmt = InputFormat::Snapshot;
       else if (f == "shearagg-encounter")

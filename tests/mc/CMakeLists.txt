@@ -3,7 +3,7 @@ shearagg_add_test(test_mc_smoluchowski SOURCES test_smoluchowski.cpp DEPS sheara
 shearagg_add_test(test_mc_tools SOURCES test_tools.cpp DEPS shearagg_dem LABELS "tool;mc;population")
 add_dependencies(test_mc_tools mc-schedule population-update dem-encounter)
 shearagg_add_test(test_mc_reliability SOURCES test_reliability.cpp DEPS shearagg_dem LABELS "tool;mc;population")
-add_dependencies(test_mc_reliability mc-schedule population-update dem-encounter stokes-probe)
+add_dependencies(test_mc_reliability mc-schedule population-update dem-encounter stokes-probe analyze-morphology)
 shearagg_add_bench(bench_mc_cycle SOURCES bench_mc_cycle.cpp DEPS shearagg_dem)
 if(TARGET bench_mc_cycle)
   target_compile_definitions(bench_mc_cycle PRIVATE SHEARAGG_TOOL_DIR="${PROJECT_BINARY_DIR}/tools")

@@ -292,6 +292,36 @@ TEST_F(Reliability, ByteFlippedSnapshotIsRefusedOrHarmlessNeverACrash) {
   RecordProperty("refused", refused);
 }
 
+TEST_F(Reliability, ByteFlippedSnapshotGivenToAnalyzeMorphologyIsRefusedOrHarmless) {
+  // analyze-morphology sniffs the file kind from a string attribute before it reads the
+  // snapshot: that read is guarded too. ~150 positions: the same table as the intact
+  // file's, or exit 3 naming the file; never a crash.
+  const std::string good = bytes_of(p("s.h5"));
+  ASSERT_EQ(run_tool("analyze-morphology", "s.h5 --csv ref.csv", dir).code, 0);
+  const std::string ref = bytes_of(p("ref.csv"));
+  const size_t step = std::max<size_t>(1, good.size() / 150);
+  int refused = 0;
+  for (size_t off = 0; off < good.size(); off += step) {
+    std::string bad = good;
+    bad[off] = static_cast<char>(bad[off] ^ 0x5a);
+    write_bytes(p("c.h5"), bad);
+    auto r = run_tool("analyze-morphology", "c.h5 --csv c.csv", dir);
+    if (r.code == 0) {
+      // The table names its input: compare it with the intact file's under that name.
+      std::string got = bytes_of(p("c.csv"));
+      for (size_t k; (k = got.find("c.h5")) != std::string::npos;) got.replace(k, 4, "s.h5");
+      EXPECT_EQ(got, ref) << "offset " << off << ": accepted with another table";
+    } else {
+      ++refused;
+      EXPECT_EQ(r.code, 3) << "offset " << off << ": " << r.err;
+      EXPECT_NE(r.err.find("c.h5"), std::string::npos) << "offset " << off << ": " << r.err;
+      EXPECT_FALSE(fs::exists(p("c.csv")));
+    }
+    fs::remove(p("c.csv"));
+  }
+  EXPECT_GT(refused, 0);
+}
+
 TEST_F(Reliability, ByteFlippedEncounterResultIsRefusedOrHarmlessNeverACrash) {
   // The same for the encounter result given to population-update (~150 positions): the
   // next snapshot is the intact one's, or the run exits 3.
