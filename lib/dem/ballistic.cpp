@@ -22,20 +22,7 @@ void stick(EncounterSystem& sys, const Vec3& shift, bool springs) {
 
 EncounterResult make_result(const EncounterSystem& sys, const Event& ev, const RunConfig& cfg,
                             const std::string& model, double time) {
-  EncounterResult r;
-  r.event_index = ev.event_index;
-  r.input_i = ev.id_i;
-  r.input_j = ev.id_j;
-  r.aggregates = split_components(sys, &r.outcome);
-  r.simulated_time = time;
-  r.n_steps = 1;
-  r.model = model;
-  r.integrator = "none";
-  r.population = cfg.population;
-  r.snapshot_digest = ev.snapshot_digest;
-  r.units = ev.units;
-  r.viscosity = cfg.system.viscosity;
-  return r;
+  return make_encounter_result(sys, ev, cfg, model, "none", time, 1);
 }
 
 }  // namespace

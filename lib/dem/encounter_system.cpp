@@ -135,4 +135,25 @@ std::vector<Aggregate> split_components(const EncounterSystem& sys, std::string*
   return out;
 }
 
+EncounterResult make_encounter_result(const EncounterSystem& sys, const Event& ev, const RunConfig& cfg,
+                                      const std::string& model, const std::string& integrator,
+                                      double simulated_time, std::int64_t steps) {
+  EncounterResult r;
+  r.event_index = ev.event_index;
+  r.input_i = ev.id_i;
+  r.input_j = ev.id_j;
+  r.aggregates = split_components(sys, &r.outcome);
+  r.simulated_time = simulated_time;
+  r.n_steps = steps;
+  r.model = model;
+  r.integrator = integrator;
+  r.population = cfg.population;
+  r.snapshot_digest = ev.snapshot_digest;
+  r.event_digest = ev.digest;
+  r.config_digest = cfg.digest;
+  r.units = ev.units;
+  r.viscosity = cfg.system.viscosity;
+  return r;
+}
+
 }  // namespace shearagg::dem

@@ -30,6 +30,14 @@ EncounterSystem place_pair(const Population& pop, const Event& ev, const RunConf
 // others get id -1 (new). Fills `outcome` by classify_outcome.
 std::vector<Aggregate> split_components(const EncounterSystem& sys, std::string* outcome);
 
+// The result of an encounter, filled here for every resolver: the components of `sys`
+// after it (split_components), the event's identity (index, pair, snapshot and event
+// digests), the run's (configuration digest, population, scales, viscosity), the model
+// and integrator names, the simulated time (internal) and the step count.
+EncounterResult make_encounter_result(const EncounterSystem& sys, const Event& ev, const RunConfig& cfg,
+                                      const std::string& model, const std::string& integrator,
+                                      double simulated_time, std::int64_t steps);
+
 // A fresh bond between global particles p and q (population B: rods pointing at
 // the partner, torsion 0; docs/model.md 4.3).
 Bond new_bond(const std::vector<Vec3>& x, int p, int q, bool springs);

@@ -56,8 +56,6 @@ EncounterResult resolve_encounter(const Population& pop, const Event& ev, const 
   } else {
     fail(ErrorKind::Usage, "unknown model '" + model + "'");
   }
-  r.event_digest = ev.digest;
-  r.config_digest = cfg.digest;
   strip_wall_time(r);
   return r;
 }

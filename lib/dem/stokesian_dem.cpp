@@ -143,22 +143,10 @@ EncounterResult resolve_stokesian(EncounterSystem sys, const Event& ev, const Ru
                                   double duration_override) {
   const double duration = duration_override >= 0 ? duration_override : encounter_duration(ev, cfg.dem.n_rot);
   const DemReport rep = simulate(sys, duration, cfg, s);
-  EncounterResult r;
-  r.event_index = ev.event_index;
-  r.input_i = ev.id_i;
-  r.input_j = ev.id_j;
-  r.aggregates = split_components(sys, &r.outcome);
-  r.simulated_time = rep.simulated_time;
-  r.n_steps = rep.steps;
-  r.model = "stokesian";
-  r.integrator = s.integrator;
-  r.population = cfg.population;
-  r.snapshot_digest = ev.snapshot_digest;
+  EncounterResult r = make_encounter_result(sys, ev, cfg, "stokesian", s.integrator, rep.simulated_time, rep.steps);
   r.diagnostics = rep.to_json();
   r.diagnostics["duration"] = duration * ev.units.time;
   r.diagnostics["duration_unit"] = "s";
-  r.units = ev.units;
-  r.viscosity = cfg.system.viscosity;
   return r;
 }
 
@@ -184,20 +172,16 @@ EncounterResult simulate_single(const Population& pop, std::int64_t id, double d
   }
   sys.bonds = agg->bonds;
   const DemReport rep = simulate(sys, duration, cfg, s);
-  EncounterResult r;
-  r.event_index = -1;
-  r.input_i = id;
-  r.input_j = -1;
-  std::string oc;
-  r.aggregates = split_components(sys, &oc);
+  // Alone in shear: no event (index -1, no partner, no snapshot or event digest); the
+  // outcome says whether the aggregate stayed whole.
+  Event ev;
+  ev.event_index = -1;
+  ev.id_i = id;
+  ev.id_j = -1;
+  ev.units = pop.units;
+  EncounterResult r = make_encounter_result(sys, ev, cfg, "stokesian-single", s.integrator, rep.simulated_time, rep.steps);
   r.outcome = r.aggregates.size() == 1 ? "miss" : "split";
-  r.simulated_time = rep.simulated_time;
-  r.n_steps = rep.steps;
-  r.model = "stokesian-single";
-  r.integrator = s.integrator;
-  r.population = cfg.population;
   r.diagnostics = rep.to_json();
-  r.units = pop.units;
   r.viscosity = pop.viscosity;
   return r;
 }
