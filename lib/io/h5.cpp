@@ -344,13 +344,15 @@ void probe_read(const std::string& path, const std::function<void()>& read, unsi
       ::dup2(devnull, 1);
       ::dup2(devnull, 2);
     }
-    int code = 0;
+    // A read that fails with an error exits 0 as well: the caller's own read reports it.
+    // Any other end of the child is a crash: a signal, or a non-zero exit from a runtime
+    // that caught the fault itself (AddressSanitizer reports HDF5's out-of-bounds reads
+    // of a corrupt file and exits 1).
     try {
       read();
     } catch (...) {
-      code = 1;
     }
-    ::_exit(code);
+    ::_exit(0);
   }
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
@@ -358,6 +360,9 @@ void probe_read(const std::string& path, const std::function<void()>& read, unsi
   if (WIFSIGNALED(status))
     input_error(path, std::string("corrupt file: reading it crashes the HDF5 library (") +
                           (WTERMSIG(status) == SIGALRM ? "time limit" : strsignal(WTERMSIG(status))) + ")");
+  if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
+    input_error(path, "corrupt file: reading it crashes the HDF5 library (exit " +
+                          std::to_string(WEXITSTATUS(status)) + ")");
 }
 
 void Group::close_file() {

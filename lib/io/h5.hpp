@@ -118,7 +118,8 @@ Group open_file(const std::string& path);
 // the child did not die of a signal, returns and the caller reads for real. HDF5 1.10
 // does not bounds-check references into its global heap: a corrupted variable-length
 // string (attribute or dataset) can crash the library inside H5Aread/H5Dread. A child
-// that dies (or runs longer than `timeout_s`) means the file is corrupt: Error(Input)
+// that dies (a signal, a non-zero exit such as AddressSanitizer's report of an
+// out-of-bounds read inside HDF5, or longer than `timeout_s`) means the file is corrupt: Error(Input)
 // naming it. A child that fails with an error is not reported here: the caller's own
 // read fails the same way (reads are deterministic) and reports the item.
 void probe_read(const std::string& path, const std::function<void()>& read, unsigned timeout_s = 120);
