@@ -77,7 +77,9 @@ case "$cmd" in
     setup
     echo "== tests under AddressSanitizer + UndefinedBehaviorSanitizer (Debug) =="
     build build-asan Debug -DSHEARAGG_SANITIZE=ON -DSHEARAGG_BENCH=OFF -DSHEARAGG_NATIVE=OFF "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g"
+    # tests/sanitizer/lsan.supp: HDF5's own leaks on the error paths of corrupt files.
     (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+       LSAN_OPTIONS="suppressions=$ROOT/tests/sanitizer/lsan.supp:print_suppressions=0" \
        ctest --output-on-failure -j "$JOBS" --timeout 1200 -LE "no_sanitizer")
     ;;
   run)
