@@ -77,6 +77,38 @@ class Reliability : public ::testing::Test {
     EXPECT_EQ(shearagg::testing::count_files(dir), files_before) << "no temporary file may be left behind";
   }
 
+  // Flips one byte (xor `mask`) at about `positions` evenly spaced offsets of `good`,
+  // writes each copy to c.h5 and runs `tool args` (which read c.h5 and write `out`). Each
+  // run must exit 0 with the bytes `ref` (after `normalize`, if given), or exit 3 naming
+  // c.h5 and write nothing: never a crash, never another result. Counts both outcomes.
+  struct FlipCounts {
+    int accepted = 0, refused = 0;
+  };
+  FlipCounts flip_and_check(const std::string& good, size_t positions, char mask, const std::string& tool,
+                            const std::string& args, const std::string& out, const std::string& ref,
+                            const std::function<std::string(std::string)>& normalize = nullptr) {
+    FlipCounts n;
+    const size_t step = std::max<size_t>(1, good.size() / positions);
+    for (size_t off = 0; off < good.size(); off += step) {
+      std::string bad = good;
+      bad[off] = static_cast<char>(bad[off] ^ mask);
+      write_bytes(p("c.h5"), bad);
+      auto r = run_tool(tool, args, dir);
+      if (r.code == 0) {
+        ++n.accepted;
+        const std::string got = normalize ? normalize(bytes_of(p(out))) : bytes_of(p(out));
+        EXPECT_EQ(got, ref) << tool << ", offset " << off << ": accepted with another output";
+      } else {
+        ++n.refused;
+        EXPECT_EQ(r.code, 3) << tool << ", offset " << off << ": " << r.err;
+        EXPECT_NE(r.err.find("c.h5"), std::string::npos) << tool << ", offset " << off << ": " << r.err;
+        EXPECT_FALSE(fs::exists(p(out)));
+      }
+      fs::remove(p(out));
+    }
+    return n;
+  }
+
   std::string dir;
 };
 
@@ -269,27 +301,11 @@ TEST_F(Reliability, ByteFlippedSnapshotIsRefusedOrHarmlessNeverACrash) {
   const std::string good = bytes_of(p("s.h5"));
   ASSERT_EQ(run_tool("mc-schedule", "--config run.json --snapshot s.h5 --out ref.json", dir).code, 0);
   const std::string ref = bytes_of(p("ref.json"));
-  const size_t step = std::max<size_t>(1, good.size() / 300);
-  int accepted = 0, refused = 0;
-  for (size_t off = 0; off < good.size(); off += step) {
-    std::string bad = good;
-    bad[off] = static_cast<char>(bad[off] ^ 0x5a);
-    write_bytes(p("c.h5"), bad);
-    auto r = run_tool("mc-schedule", "--config run.json --snapshot c.h5 --out c.json", dir);
-    if (r.code == 0) {
-      ++accepted;
-      EXPECT_EQ(bytes_of(p("c.json")), ref) << "offset " << off << ": accepted with another event";
-    } else {
-      ++refused;
-      EXPECT_EQ(r.code, 3) << "offset " << off << ": " << r.err;
-      EXPECT_NE(r.err.find("c.h5"), std::string::npos) << "offset " << off << ": " << r.err;
-      EXPECT_FALSE(fs::exists(p("c.json")));
-    }
-    fs::remove(p("c.json"));
-  }
-  EXPECT_GT(refused, 0);
-  RecordProperty("accepted", accepted);
-  RecordProperty("refused", refused);
+  const FlipCounts n = flip_and_check(good, 300, 0x5a, "mc-schedule", "--config run.json --snapshot c.h5 --out c.json",
+                                      "c.json", ref);
+  EXPECT_GT(n.refused, 0);
+  RecordProperty("accepted", n.accepted);
+  RecordProperty("refused", n.refused);
 }
 
 TEST_F(Reliability, ByteFlippedSnapshotGivenToAnalyzeMorphologyIsRefusedOrHarmless) {
@@ -299,27 +315,12 @@ TEST_F(Reliability, ByteFlippedSnapshotGivenToAnalyzeMorphologyIsRefusedOrHarmle
   const std::string good = bytes_of(p("s.h5"));
   ASSERT_EQ(run_tool("analyze-morphology", "s.h5 --csv ref.csv", dir).code, 0);
   const std::string ref = bytes_of(p("ref.csv"));
-  const size_t step = std::max<size_t>(1, good.size() / 150);
-  int refused = 0;
-  for (size_t off = 0; off < good.size(); off += step) {
-    std::string bad = good;
-    bad[off] = static_cast<char>(bad[off] ^ 0x5a);
-    write_bytes(p("c.h5"), bad);
-    auto r = run_tool("analyze-morphology", "c.h5 --csv c.csv", dir);
-    if (r.code == 0) {
-      // The table names its input: compare it with the intact file's under that name.
-      std::string got = bytes_of(p("c.csv"));
-      for (size_t k; (k = got.find("c.h5")) != std::string::npos;) got.replace(k, 4, "s.h5");
-      EXPECT_EQ(got, ref) << "offset " << off << ": accepted with another table";
-    } else {
-      ++refused;
-      EXPECT_EQ(r.code, 3) << "offset " << off << ": " << r.err;
-      EXPECT_NE(r.err.find("c.h5"), std::string::npos) << "offset " << off << ": " << r.err;
-      EXPECT_FALSE(fs::exists(p("c.csv")));
-    }
-    fs::remove(p("c.csv"));
-  }
-  EXPECT_GT(refused, 0);
+  // The table names its input: compared with the intact file's under that name.
+  const auto as_s = [](std::string t) {
+    for (size_t k; (k = t.find("c.h5")) != std::string::npos;) t.replace(k, 4, "s.h5");
+    return t;
+  };
+  EXPECT_GT(flip_and_check(good, 150, 0x5a, "analyze-morphology", "c.h5 --csv c.csv", "c.csv", ref, as_s).refused, 0);
 }
 
 TEST_F(Reliability, ByteFlippedEncounterResultIsRefusedOrHarmlessNeverACrash) {
@@ -331,23 +332,7 @@ TEST_F(Reliability, ByteFlippedEncounterResultIsRefusedOrHarmlessNeverACrash) {
   ASSERT_EQ(run_tool("population-update", args, dir).code, 0);
   const std::string ref = bytes_of(p("c1.h5"));
   fs::remove(p("c1.h5"));
-  const size_t step = std::max<size_t>(1, good.size() / 150);
-  int refused = 0;
-  for (size_t off = 0; off < good.size(); off += step) {
-    std::string bad = good;
-    bad[off] = static_cast<char>(bad[off] ^ 0xa5);
-    write_bytes(p("c.h5"), bad);
-    auto r = run_tool("population-update", args, dir);
-    if (r.code == 0) {
-      EXPECT_EQ(bytes_of(p("c1.h5")), ref) << "offset " << off << ": accepted with another result";
-    } else {
-      ++refused;
-      EXPECT_EQ(r.code, 3) << "offset " << off << ": " << r.err;
-      EXPECT_FALSE(fs::exists(p("c1.h5")));
-    }
-    fs::remove(p("c1.h5"));
-  }
-  EXPECT_GT(refused, 0);
+  EXPECT_GT(flip_and_check(good, 150, static_cast<char>(0xa5), "population-update", args, "c1.h5", ref).refused, 0);
 }
 
 TEST_F(Reliability, CorruptedDataspaceOrAttributeIsAnInputError) {
