@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
       aj.x = cj;
       const double R = outer_radius(ai) + outer_radius(aj);
       // E7 placement: offset inside the cross-section, 5 R_ij upstream.
-      const Vec3 off(0.2 * R, 0.35 * R, -5 * R);
+      const Vec3 off = testing::bench_offset(R);
       for (auto& p : cj) p += off;
       auto base = testing::make_system(ci, cj, cfg.springs_enabled());
       Event ev;

@@ -46,15 +46,13 @@ int main(int argc, char** argv) {
     Aggregate mono;
     mono.x = {Vec3::Zero()};
     const double R = outer_radius(*big) + 1.0;
-    const Vec3 off(0.2 * R, 0.35 * R, -5 * R);
+    const Vec3 off = testing::bench_offset(R);
     dem::EncounterSystem sys;
     sys.id_i = big->id;
     sys.id_j = -2;
     sys.n_i = big->size();
     sys.n_j = 1;
-    Vec3 c = Vec3::Zero();
-    for (const auto& p : big->x) c += p;
-    c /= big->size();
+    const Vec3 c = centre_of_mass(*big);
     for (const auto& p : big->x) {
       sys.x.push_back(p - c);
       sys.origin.push_back(0);

@@ -79,12 +79,9 @@ int main(int argc, char** argv) {
       ReferenceCase c;
       c.name = argv[6];
       c.population = pop.population_label;
-      Vec3 cm = Vec3::Zero();
-      for (const auto& p : big->x) cm += p;
-      cm /= big->size();
+      const Vec3 cm = centre_of_mass(*big);
       for (const auto& p : big->x) c.xi.push_back(p - cm);
-      const double R = outer_radius(*big) + 1.0;
-      c.xj = {Vec3(0.2 * R, 0.35 * R, -5 * R)};
+      c.xj = {bench_offset(outer_radius(*big) + 1.0)};  // a monomer, as bench_dem_population places it
       c.duration = std::atof(argv[5]);
       RunOverrides o;
       o.tol = 1e-6;

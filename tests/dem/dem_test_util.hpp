@@ -38,6 +38,10 @@ inline dem::EncounterSystem make_system(const std::vector<Vec3>& xi, const std::
   return s;
 }
 
+// The benches' and the reference cases' placement of j relative to i (E7): inside the
+// cross-section at (0.2, 0.35) R_ij, 5 R_ij upstream.
+inline Vec3 bench_offset(double R_ij) { return Vec3(0.2 * R_ij, 0.35 * R_ij, -5 * R_ij); }
+
 inline double gap(const dem::EncounterSystem& s, int a, int b) { return (s.x[b] - s.x[a]).norm() - 2.0; }
 
 // Monomer j released upstream at (x0, y0, -sign(y0) L) of monomer i at the origin;

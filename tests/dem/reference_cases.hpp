@@ -59,7 +59,7 @@ inline ReferenceCase whole_encounter(const std::string& name, const std::string&
   ai.x = c.xi;
   aj.x = c.xj;
   const double R = outer_radius(ai) + outer_radius(aj);
-  const Vec3 off(0.2 * R, 0.35 * R, -5 * R);
+  const Vec3 off = bench_offset(R);
   for (auto& p : c.xj) p += off;
   Event ev;
   ev.offset = off;
