@@ -19,6 +19,20 @@ inline void add_standard_flags(CLI::App& app) {
   app.set_version_flag("--version", std::string("shearagg ") + kVersion + " (" + kFormatVersionNote + ")");
 }
 
+// An option that was renamed so that every name has one meaning across the tools
+// (docs/tools.md, "Conventions"). The old name stays only to say what replaced it: given,
+// with or without a value, it is a usage error (exit 2) naming the new option. Hidden
+// from --help.
+inline void add_renamed_option(CLI::App& app, const std::string& old_name, const std::string& replacement) {
+  app.add_option_function<std::string>(old_name,
+                                       [old_name, replacement](const std::string&) {
+                                         throw CLI::ValidationError(old_name,
+                                                                    "this option was renamed: use " + replacement);
+                                       })
+      ->expected(0, 1)
+      ->group("");
+}
+
 inline int run_tool(CLI::App& app, const std::string& name, int argc, char** argv, const std::function<void()>& body) {
   // Beyond a file-size limit (ulimit -f) the kernel sends SIGXFSZ, which kills the
   // process before any check can run; ignored, the write fails with EFBIG and the

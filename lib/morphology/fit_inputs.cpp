@@ -11,8 +11,9 @@ namespace shearagg::morphology {
 void FitInputs::add(const std::string& path, const std::string& population, const std::string& realization,
                     std::int64_t event, const std::vector<FitAggregate>& aggregates) {
   if (opt_.every > 0 && event < 0)
-    fail(ErrorKind::Mismatch, path + ": event count unknown (-1); give --every 0 to use every input, or "
-                                     "analyse text input with analyze-morphology --event N");
+    fail(ErrorKind::Mismatch, path +
+                                  ": event count unknown (-1); give --every 0 to use every input, or "
+                                  "analyse text input with analyze-morphology --event-index N");
   if (!population.empty()) populations_.insert(population);
   const auto [it, fresh] = seen_.emplace(std::make_pair(realization, event), path);
   if (!fresh)

@@ -152,6 +152,7 @@ TextImport parse_aggregate_text(const std::string& text, const std::string& sour
                                  " a < 2a(1 - max_overlap) = " + detail::double_str(2.0 * (1.0 - opt.geometry.max_overlap)) + " a");
     a.bonds = out.bonds_from_file ? pa.bonds : scan.bonds;
     out.aggregates.push_back(std::move(a));
+    out.lines.push_back(pa.line);
   }
   return out;
 }

@@ -26,6 +26,7 @@ struct TextImport {
   LengthUnit units = LengthUnit::A;   // unit of the file's coordinates
   std::optional<double> radius_m;     // primary radius a in metres, if known
   bool bonds_from_file = false;       // true: "bond" lines; false: distance criterion
+  std::vector<std::vector<long>> lines;  // source line of each particle, per aggregate (for messages)
 };
 
 // Parses `text` (named `source` in messages). Throws Error(Input) naming source and line

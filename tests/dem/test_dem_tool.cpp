@@ -52,10 +52,44 @@ TEST(DemTool, StokesianEncounterWithTrajectory) {
   EXPECT_EQ(run_tool("population-update", "--config run.json --snapshot s0.h5 --event e0.json --encounter r0.h5 --out s1.h5", t.d).code, 0);
   // Single-aggregate mode on an aggregate of the new snapshot.
   const auto pop = shearagg::read_population(t.d + "/s1.h5");
-  auto s = run_tool("dem-encounter", "--quiet --single --aggregate " + std::to_string(pop.aggregates[0].id) +
-                                         " --duration 1 --config run.json --snapshot s1.h5 --out single.h5", t.d);
+  const std::int64_t id = pop.aggregates[0].id;
+  auto s = run_tool("dem-encounter",
+                    "--quiet --single --aggregate-id " + std::to_string(id) +
+                        " --duration 1 --config run.json --snapshot s1.h5 --out single.h5",
+                    t.d);
   ASSERT_EQ(s.code, 0) << s.err;
-  EXPECT_EQ(shearagg::read_encounter(t.d + "/single.h5").outcome, "miss");
+  // The fields docs/formats.md ("Single-aggregate results") documents.
+  const auto one = shearagg::read_encounter(t.d + "/single.h5");
+  EXPECT_EQ(one.outcome, "miss");
+  EXPECT_EQ(one.model, "stokesian-single");
+  EXPECT_EQ(one.integrator, "implicit");
+  EXPECT_EQ(one.event_index, -1);
+  EXPECT_EQ(one.input_i, id);
+  EXPECT_EQ(one.input_j, -1);
+  ASSERT_EQ(one.aggregates.size(), 1u);
+  EXPECT_EQ(one.aggregates[0].id, id) << "a whole aggregate keeps its id";
+  EXPECT_EQ(one.snapshot_digest, "");
+  EXPECT_EQ(one.event_digest, "");
+  EXPECT_FALSE(one.config_digest.empty());
+  EXPECT_NEAR(one.simulated_time, 1.0, 1e-12) << "--duration 1 (1/gammadot)";
+  EXPECT_GT(one.n_steps, 0);
+  // It belongs to no event: population-update refuses it.
+  ASSERT_EQ(run_tool("mc-schedule", "--config run.json --snapshot s1.h5 --out e1.json", t.d).code, 0);
+  const auto refused = run_tool("population-update",
+                                "--config run.json --snapshot s1.h5 --event e1.json --encounter "
+                                "single.h5 --out s2.h5",
+                                t.d);
+  EXPECT_EQ(refused.code, 6) << refused.err;
+  EXPECT_NE(refused.err.find("single.h5"), std::string::npos) << refused.err;
+  // A snapshot made with another configuration is refused (exit 6), as by the other modes.
+  std::ofstream(t.d + "/other.json") << R"({"config_version": 1, "population": "B", "seed": 5, "system": {"n0": 6}})";
+  s = run_tool("dem-encounter",
+               "--quiet --single --aggregate-id " + std::to_string(id) +
+                   " --duration 1 --config other.json --snapshot s1.h5 --out single2.h5",
+               t.d);
+  EXPECT_EQ(s.code, 6) << s.err;
+  EXPECT_NE(s.err.find("s1.h5"), std::string::npos) << s.err;
+  EXPECT_FALSE(fs::exists(t.d + "/single2.h5"));
 }
 
 TEST(DemTool, NumericalFailureExitsFiveWithADumpAndNoResult) {

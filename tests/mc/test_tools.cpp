@@ -6,14 +6,17 @@
 
 #include <array>
 #include <map>
+#include <sstream>
 
 #include <filesystem>
 #include <fstream>
 
+#include "contact/params.hpp"
 #include "core/config.hpp"
 #include "dem/resolve.hpp"
 #include "io/h5.hpp"
 #include "mc/monte_carlo.hpp"
+#include "population/geometry.hpp"
 #include "population/snapshot_io.hpp"
 #include "tool_runner.hpp"
 
@@ -293,4 +296,339 @@ TEST_F(BadInput, UsageErrorsAndHelp) {
   auto v = run_tool("population-update", "--version", dir);
   EXPECT_EQ(v.code, 0);
   EXPECT_NE(v.out.find("shearagg"), std::string::npos);
+}
+
+// ------------------------------------------------------------ users' own aggregates
+namespace {
+
+// A dimer in the flow-gradient (y-z) plane at 45 degrees, touching within the rounding of
+// the printed coordinates (gap -5e-9 a), and a monomer; ids 4 and 9; units of a.
+const char* kDimerAndMonomer = "# dimer 4, monomer 9\n4 0 0 0\n4 0 1.41421356 1.41421356\n9 0 0 0\n";
+
+struct UserDir {
+  std::string dir;
+  explicit UserDir(const std::string& name, const std::string& population = "B", int n0 = 3)
+      : dir(shearagg::testing::scratch_dir(name)) {
+    config = R"({"config_version": 1, "population": ")" + population + R"(", "seed": 3, "system": {"n0": )" +
+             std::to_string(n0) + R"(}, "dem": {"model": "ballistic"}})";
+    std::ofstream(dir + "/run.json") << config;
+  }
+  ~UserDir() { fs::remove_all(dir); }
+  std::string p(const std::string& f) const { return dir + "/" + f; }
+  void text(const std::string& name, const std::string& body) const { std::ofstream(p(name)) << body; }
+  shearagg::testing::ToolRun init(const std::string& txt, const std::string& out = "s0.h5") const {
+    return run_tool("population-update", "--init --config run.json --aggregates " + txt + " -o " + out, dir);
+  }
+  RunConfig cfg() const { return load_config(p("run.json")); }
+  std::string config;
+};
+
+double pull_off_gap(const RunConfig& c) { return contact::make_model(contact::params_from_config(c), c.units()).h_po; }
+
+}  // namespace
+
+TEST(UsersOwnAggregates, TextDimerAndMonomerBecomeASnapshotLikeAnyOther) {
+  UserDir u("user-dimer");
+  u.text("my.txt", kDimerAndMonomer);
+  const auto r = u.init("my.txt");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const RunConfig c = u.cfg();
+  const Population pop = read_population(u.p("s0.h5"));
+  ASSERT_EQ(run_tool("population-update", "--init --config run.json -o monomers.h5", u.dir).code, 0);
+  const Population monomers = read_population(u.p("monomers.h5"));  // --init for N0 = 3 monomers
+  ASSERT_EQ(pop.aggregates.size(), 2u);
+  EXPECT_EQ(pop.aggregates[0].id, 4);
+  EXPECT_EQ(pop.aggregates[1].id, 9);
+  EXPECT_EQ(pop.next_id, 10);
+  EXPECT_EQ(pop.n0, 3);
+  // Everything but the aggregates as for N0 monomers: scales, DeltaV, seed, digests.
+  EXPECT_EQ(pop.delta_v, monomers.delta_v);
+  EXPECT_EQ(pop.units.length, monomers.units.length);
+  EXPECT_EQ(pop.seed, monomers.seed);
+  EXPECT_EQ(pop.config_digest, c.digest);
+  EXPECT_EQ(pop.next_event, 0);
+  ASSERT_EQ(pop.history.size(), 1u);
+  EXPECT_EQ(pop.history[0].outcome, "initial");
+  EXPECT_EQ(pop.history[0].n_aggregates, 2);
+  EXPECT_DOUBLE_EQ(pop.history[0].dimer_fraction, 0.5);
+  for (const auto& a : pop.aggregates) {
+    EXPECT_EQ(a.parent_a, -1);
+    EXPECT_EQ(a.born_event, -1);
+    EXPECT_EQ(a.clone_of, -1);
+  }
+  // The dimer: one bond by the contact rule (gap <= 0), centred, springs unstrained:
+  // rods along the bond, opposite, no torsion (population B). Positions pass through
+  // metres and back (one rounding each way): 1e-12 a.
+  const Aggregate& d = pop.aggregates[0];
+  ASSERT_EQ(d.size(), 2);
+  EXPECT_LT(centre_of_mass(d).norm(), 1e-12);
+  EXPECT_NEAR(d.x[1].y() - d.x[0].y(), 1.41421356, 1e-12);
+  ASSERT_EQ(d.bonds.size(), 1u);
+  const Bond& b = d.bonds[0];
+  EXPECT_TRUE(b.has_springs);
+  const Vec3 n = (d.x[1] - d.x[0]).normalized();
+  EXPECT_LT((b.rod_p - n).norm(), 1e-12);
+  EXPECT_LT((b.rod_q + n).norm(), 1e-12);
+  EXPECT_EQ(b.torsion, 0.0);
+  EXPECT_TRUE(pop.aggregates[1].bonds.empty());
+  // A snapshot like any other: the Monte Carlo accepts it; the same input gives the same bytes.
+  EXPECT_EQ(run_tool("mc-schedule", "--config run.json --snapshot s0.h5 -o e0.json", u.dir).code, 0);
+  ASSERT_EQ(u.init("my.txt", "again.h5").code, 0);
+  EXPECT_TRUE(same_bytes(u.p("s0.h5"), u.p("again.h5")));
+  // Population A: the same bond without springs.
+  UserDir a("user-dimer-A", "A");
+  a.text("my.txt", kDimerAndMonomer);
+  ASSERT_EQ(a.init("my.txt").code, 0);
+  const Population pa = read_population(a.p("s0.h5"));
+  ASSERT_EQ(pa.aggregates[0].bonds.size(), 1u);
+  EXPECT_FALSE(pa.aggregates[0].bonds[0].has_springs);
+}
+
+TEST(UsersOwnAggregates, BondsFollowTheDemContactRuleWithItsHysteresis) {
+  // A chain of three along x: pair (0,1) overlapping slightly (bonded: gap < 0), pair (1,2)
+  // at half the pull-off gap. The contact switch forms a contact at gap <= 0 only, so
+  // without a bond line particle 2 is not connected (error, its line named); listed, the
+  // contact is kept (0 < gap <= h_po, docs/model.md 4.2). Listed beyond h_po: no contact.
+  UserDir u("user-rule", "B", 3);
+  const double h_po = pull_off_gap(u.cfg());
+  ASSERT_GT(h_po, 1e-4) << "the test needs gaps that print distinctly";
+  auto chain = [&](double gap12, const std::string& bonds) {
+    std::ostringstream s;
+    s.precision(17);
+    s << "7 0 0 0\n7 1.999 0 0\n7 " << 1.999 + 2.0 + gap12 << " 0 0\n" << bonds;
+    return s.str();
+  };
+  u.text("loose.txt", chain(0.5 * h_po, ""));
+  auto r = u.init("loose.txt");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("loose.txt:3: aggregate 7"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not connected"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(u.p("s0.h5")));
+
+  u.text("listed.txt", chain(0.5 * h_po, "bond 7 1 2\n"));
+  r = u.init("listed.txt");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Population pop = read_population(u.p("s0.h5"));
+  ASSERT_EQ(pop.aggregates[0].bonds.size(), 2u) << "(0,1) by gap <= 0 although not listed, (1,2) listed";
+  EXPECT_EQ(pop.aggregates[0].bonds[0].p, 0);
+  EXPECT_EQ(pop.aggregates[0].bonds[0].q, 1);
+  EXPECT_EQ(pop.aggregates[0].bonds[1].p, 1);
+  EXPECT_EQ(pop.aggregates[0].bonds[1].q, 2);
+
+  u.text("far.txt", chain(2.0 * h_po, "bond 7 1 2\n"));
+  r = u.init("far.txt", "s1.h5");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("far.txt: aggregate 7: the bond of the particles on lines 2 and 3 is no JKR contact"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(u.p("s1.h5")));
+}
+
+TEST(UsersOwnAggregates, BadAggregateFilesAreClearErrorsWithFileAndLine) {
+  UserDir u("user-bad");
+  struct Case {
+    const char* name;
+    std::string body;
+    int code;
+    std::vector<std::string> needles;
+  };
+  const Case cases[] = {
+      // The DEM's overlap bound is gap -0.02 a (centre distance 1.98 a): 1.97 is beyond it ...
+      {"overlap.txt", "1 0 0 0\n1 1.97 0 0\n2 0 0 0\n", 3, {"overlap.txt", "lines 1 and 2", "overlap"}},
+      {"nan.txt", "1 0 0 0\n1 nan 0 0\n2 0 0 0\n", 3, {"nan.txt:2:", "non-finite"}},
+      {"inf.txt", "1 0 0 0\n1 2 inf 0\n2 0 0 0\n", 3, {"inf.txt:2:", "non-finite"}},
+      {"empty.txt", "", 3, {"empty.txt", "no particle lines"}},
+      {"comments.txt", "# only a comment\n\n", 3, {"comments.txt", "no particle lines"}},
+      {"fields.txt", "1 0 0 0\n1 2 0\n2 0 0 0\n", 3, {"fields.txt:2:", "fields"}},
+      {"negative.txt", "1 0 0 0\n1 2 0 0\n-2 0 0 0\n", 3, {"negative.txt:3:", "aggregate id -2"}},
+      {"twice.txt", "1 0 0 0\n1 2 0 0\n2 0 0 0\nbond 1 0 1\nbond 1 1 0\n", 3, {"twice.txt", "listed twice"}},
+      // ... N0 is the file's particle count (4 here, 3 in the configuration), radius the configuration's.
+      {"four.txt", "1 0 0 0\n1 2 0 0\n2 0 0 0\n3 0 0 0\n", 6, {"run.json", "system.n0 = 3", "four.txt", "4 primary"}},
+      {"radius.txt", "radius 1e-6\n1 0 0 0\n1 2 0 0\n2 0 0 0\n", 6, {"radius.txt", "system.radius"}},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    u.text(c.name, c.body);
+    const int before = shearagg::testing::count_files(u.dir);
+    const auto r = u.init(c.name);
+    EXPECT_EQ(r.code, c.code) << r.err;
+    EXPECT_EQ(r.err.rfind("population-update: ", 0), 0u) << r.err;
+    for (const auto& n : c.needles) EXPECT_NE(r.err.find(n), std::string::npos) << "'" << n << "' not in " << r.err;
+    EXPECT_FALSE(fs::exists(u.p("s0.h5")));
+    EXPECT_EQ(shearagg::testing::count_files(u.dir), before);
+  }
+  // ... and 1.99 (gap -0.01 a) is inside it: accepted, and bonded (gap <= 0).
+  u.text("inside.txt", "1 0 0 0\n1 1.99 0 0\n2 0 0 0\n");
+  ASSERT_EQ(u.init("inside.txt").code, 0);
+  EXPECT_EQ(read_population(u.p("s0.h5")).aggregates[0].bonds.size(), 1u);
+  // --aggregates is for --init only.
+  const auto r = run_tool("population-update", "--config run.json --aggregates inside.txt -o s9.h5", u.dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--init"), std::string::npos) << r.err;
+}
+
+// ------------------------------------------------------------ hand-made events
+TEST(HandMadeEvent, ChosenPairAndOffsetRunThroughDemEncounterAndPopulationUpdate) {
+  UserDir u("user-event");
+  u.text("my.txt", kDimerAndMonomer);
+  ASSERT_EQ(u.init("my.txt").code, 0);
+  const RunConfig c = u.cfg();
+  const double a = c.system.radius;
+  // The monomer (9) 10 a upstream of the dimer (4), on the streamline y0 = 0.5 a: it hits
+  // the dimer's upper particle (y = 0.71 a, |dy| < 2 a) ballistically.
+  std::ostringstream off;
+  off.precision(17);
+  off << 0.0 << ' ' << 0.5 * a << ' ' << -10.0 * a;
+  auto r = run_tool("mc-schedule",
+                    "--config run.json --snapshot s0.h5 --pair 4 9 --offset " + off.str() + " -o e0.json", u.dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(run_tool("mc-schedule", "--config run.json --snapshot s0.h5 --out drawn.json", u.dir).code, 0);
+  const Event ev = read_event(u.p("e0.json")), drawn = read_event(u.p("drawn.json"));
+  EXPECT_EQ(ev.id_i, 4);
+  EXPECT_EQ(ev.id_j, 9);
+  EXPECT_EQ(ev.size_i, 2);
+  EXPECT_EQ(ev.size_j, 1);
+  EXPECT_NEAR(ev.radius_i, 2.0, 1e-8);  // E1: 1 + half the centre distance 1.99999999
+  EXPECT_DOUBLE_EQ(ev.radius_j, 1.0);
+  EXPECT_DOUBLE_EQ(ev.eps, c.mc.eps_other);
+  // Metres -> a -> metres in the file, a -> metres here: a few roundings, 1e-12 relative.
+  EXPECT_NEAR(ev.offset.y(), 0.5, 1e-12);
+  EXPECT_NEAR(ev.offset.z(), -10.0, 1e-11);
+  // Everything else as drawn from the same stream.
+  EXPECT_EQ(ev.event_index, drawn.event_index);
+  EXPECT_EQ(ev.waiting_time, drawn.waiting_time);
+  EXPECT_EQ(ev.f_tot, drawn.f_tot);
+  EXPECT_EQ(ev.snapshot_digest, drawn.snapshot_digest);
+  EXPECT_EQ(ev.config_digest, drawn.config_digest);
+  // Run, re-run (identical bytes), apply.
+  r = run_tool("dem-encounter", "--quiet --config run.json --snapshot s0.h5 --event e0.json -o r0.h5", u.dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(
+      run_tool("dem-encounter", "--quiet --config run.json --snapshot s0.h5 --event e0.json -o again.h5", u.dir).code,
+      0);
+  EXPECT_TRUE(same_bytes(u.p("r0.h5"), u.p("again.h5")));
+  EXPECT_EQ(read_encounter(u.p("r0.h5")).outcome, "aggregation");
+  r = run_tool("population-update", "--config run.json --snapshot s0.h5 --event e0.json --encounter r0.h5 -o s1.h5",
+               u.dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  // One aggregate of 3 (id 10, from 4 and 9), then N_a = 1 < doubling_threshold N0: doubled.
+  const Population s1 = read_population(u.p("s1.h5"));
+  ASSERT_EQ(s1.aggregates.size(), 2u);
+  EXPECT_EQ(s1.aggregates[0].size(), 3);
+  EXPECT_EQ(s1.aggregates[0].parent_a, 4);
+  EXPECT_EQ(s1.aggregates[0].parent_b, 9);
+  EXPECT_EQ(s1.aggregates[0].id, 10);
+  EXPECT_EQ(s1.aggregates[1].clone_of, 10);
+  EXPECT_EQ(s1.doubling_events.size(), 1u);
+  // The same event with the Stokesian model for a short time (0.5/gammadot: the monomer
+  // moves 0.25 a, a miss), applied as well.
+  r = run_tool("dem-encounter",
+               "--quiet --config run.json --snapshot s0.h5 --event e0.json --model stokesian "
+               "--duration 0.5 -o st.h5",
+               u.dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(read_encounter(u.p("st.h5")).outcome, "miss");
+  r = run_tool("population-update", "--config run.json --snapshot s0.h5 --event e0.json --encounter st.h5 -o s1st.h5",
+               u.dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  // A miss keeps both; N_a = 2 < doubling_threshold N0 (0.75 x 3 by default) doubles them.
+  const size_t kept = 2 * (2.0 < c.mc.doubling_threshold * 3 ? 2 : 1);
+  EXPECT_EQ(read_population(u.p("s1st.h5")).aggregates.size(), kept);
+}
+
+TEST(HandMadeEvent, BadPairOrOffsetIsAUsageError) {
+  UserDir u("user-event-bad");
+  u.text("my.txt", kDimerAndMonomer);
+  ASSERT_EQ(u.init("my.txt").code, 0);
+  const std::string base = "--config run.json --snapshot s0.h5 -o e.json ";
+  struct Case {
+    std::string args;
+    std::vector<std::string> needles;
+  };
+  const Case cases[] = {
+      {"--pair 4 4 --offset 0 1e-6 -1e-5", {"--pair", "twice"}},
+      {"--pair 4 77 --offset 0 1e-6 -1e-5", {"--pair", "77", "s0.h5"}},
+      {"--pair 4 9 --offset 0 nan -1e-5", {"--offset", "finite"}},
+      {"--pair 4 9 --offset 0 1e-7 -1e-7", {"--offset", "R_i + R_j"}},  // 0.28 a < 3 a
+      {"--pair 4 9", {"--offset"}},
+      {"--offset 0 1e-6 -1e-5", {"--pair"}},
+      {"--pair 4 --offset 0 1e-6 -1e-5", {"--pair"}},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.args);
+    const auto r = run_tool("mc-schedule", base + c.args, u.dir);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(r.err.rfind("mc-schedule: ", 0), 0u) << r.err;
+    for (const auto& n : c.needles) EXPECT_NE(r.err.find(n), std::string::npos) << "'" << n << "' not in " << r.err;
+    EXPECT_FALSE(fs::exists(u.p("e.json")));
+  }
+}
+
+// ------------------------------------------------------------ CLI conventions
+TEST(CliConventions, OutputIsDashOOrDashDashOutInEveryToolWithOneOutput) {
+  UserDir u("cli-out");
+  u.text("my.txt", kDimerAndMonomer);
+  std::ofstream(u.p("probe.json")) << R"({"positions": [[0,0,0],[3,0,0]]})";
+  for (const std::string o : {"-o", "--out"}) {
+    SCOPED_TRACE(o);
+    const std::string s = "s" + o + ".h5", e = "e" + o + ".json", r = "r" + o + ".h5";
+    ASSERT_EQ(run_tool("population-update", "--init --config run.json --aggregates my.txt " + o + " " + s, u.dir).code,
+              0);
+    ASSERT_EQ(run_tool("mc-schedule", "--config run.json --snapshot " + s + " " + o + " " + e, u.dir).code, 0);
+    ASSERT_EQ(
+        run_tool("dem-encounter", "--config run.json --snapshot " + s + " --event " + e + " " + o + " " + r, u.dir)
+            .code,
+        0);
+    ASSERT_EQ(run_tool("population-update",
+                       "--config run.json --snapshot " + s + " --event " + e + " --encounter " + r + " " + o + " n" + s,
+                       u.dir)
+                  .code,
+              0);
+    ASSERT_EQ(run_tool("stokes-probe", "probe.json " + o + " m" + o + ".json", u.dir).code, 0);
+    EXPECT_TRUE(fs::exists(u.p("n" + s)));
+    EXPECT_TRUE(fs::exists(u.p("m" + o + ".json")));
+  }
+  // The old spelling is refused, naming the new one (fit-fractal: tests/morphology).
+  const auto r = run_tool("stokes-probe", "probe.json --output m.json", u.dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("-o/--out"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(u.p("m.json")));
+}
+
+TEST(CliConventions, DemEncounterRefusesOptionsItsModeDoesNotUse) {
+  // --trajectory (and --integrator, --duration) used to be silently ignored with the
+  // ballistic and merge models; now a usage error that says why. No output is written.
+  UserDir u("cli-dem");
+  u.text("my.txt", kDimerAndMonomer);
+  ASSERT_EQ(u.init("my.txt").code, 0);
+  ASSERT_EQ(run_tool("mc-schedule", "--config run.json --snapshot s0.h5 -o e0.json", u.dir).code, 0);
+  const std::string base = "--config run.json --snapshot s0.h5 --event e0.json -o r.h5 ";
+  struct Case {
+    std::string args;
+    std::vector<std::string> needles;
+  };
+  const Case cases[] = {
+      {"--trajectory t.xyz", {"--trajectory", "stokesian", "ballistic", "no time steps"}},  // dem.model = ballistic
+      {"--model merge --trajectory t.xdmf", {"--trajectory", "merge"}},
+      {"--model ballistic --integrator explicit-paper", {"--integrator", "ballistic"}},
+      {"--model ballistic --duration 3", {"--duration", "ballistic"}},
+      {"--model stokesian --stride 5", {"--stride", "--trajectory"}},
+      {"--aggregate-id 4", {"--aggregate-id", "--single"}},
+      {"--aggregate 4", {"--aggregate", "--aggregate-id"}},  // renamed
+      {"--single --aggregate-id 4 --duration 1 --model stokesian", {"--single", "--model"}},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.args);
+    const auto r = run_tool("dem-encounter", base + c.args, u.dir);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(r.err.rfind("dem-encounter: ", 0), 0u) << r.err;
+    for (const auto& n : c.needles) EXPECT_NE(r.err.find(n), std::string::npos) << "'" << n << "' not in " << r.err;
+    EXPECT_FALSE(fs::exists(u.p("r.h5")));
+    EXPECT_FALSE(fs::exists(u.p("t.xyz")) || fs::exists(u.p("t.xdmf")) || fs::exists(u.p("t.h5")));
+  }
+  // With the stokesian model the trajectory is written (the option does what it says).
+  const auto r =
+      run_tool("dem-encounter", base + "--quiet --model stokesian --duration 0.2 --trajectory t.xyz --stride 5", u.dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(u.p("t.xyz")));
 }

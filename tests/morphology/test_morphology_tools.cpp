@@ -153,7 +153,7 @@ TEST(MorphologyTools, AnalyzeTextWritesAllOutputsDeterministically) {
   TempDir d;
   write(d / "in.txt", "units m\nradius 5e-7\n5 0 0 0\n5 1e-6 0 0\n5 2e-6 0 0\n9 1e-5 0 0\n");
   const std::string args = "'" + (d / "in.txt") + "' --csv '" + (d / "a.csv") + "' --json '" + (d / "a.json") +
-                           "' --stats '" + (d / "s.json") + "' --realization r1 --event 300";
+                           "' --stats '" + (d / "s.json") + "' --realization r1 --event-index 300";
   const ToolRun first = run("analyze-morphology", args, d);
   ASSERT_EQ(first.code, 0) << first.err;
   const std::string csv = slurp(d / "a.csv"), js = slurp(d / "a.json"), st = slurp(d / "s.json");
@@ -361,4 +361,33 @@ TEST(MorphologyTools, AnalyzeAndFitReadSnapshots) {
     EXPECT_EQ(run("analyze-morphology", "'" + (d / "trunc.h5") + "' --csv '" + (d / "x.csv") + "'", d).code, 3);
     EXPECT_FALSE(fs::exists(d / "x.csv"));
   }
+}
+
+// CLI conventions (docs/tools.md): fit-fractal's output is -o or --out; the old --output
+// and analyze-morphology's old --event (an event count, while --event is an event file in
+// dem-encounter) are usage errors that name the new option, with no output written.
+TEST(MorphologyTools, RenamedOptionsAreRefusedNamingTheirNewName) {
+  TempDir d;
+  write(d / "t.csv", power_law_table("r0", 100, 3, 40));
+  const std::string in = "'" + (d / "t.csv") + "' --bootstrap 20 ";
+  for (const std::string o : {"-o", "--out"}) {
+    const ToolRun r = run("fit-fractal", in + o + " '" + (d / ("fit" + o + ".json")) + "'", d);
+    EXPECT_EQ(r.code, 0) << o << ": " << r.err;
+    EXPECT_TRUE(fs::exists(d / ("fit" + o + ".json"))) << o;
+  }
+  ToolRun r = run("fit-fractal", in + "--output '" + (d / "old.json") + "'", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err.rfind("fit-fractal: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("-o/--out"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d / "old.json"));
+
+  write(d / "in.txt", "1 0 0 0\n1 2 0 0\n");
+  r = run("analyze-morphology", "'" + (d / "in.txt") + "' --csv '" + (d / "a.csv") + "' --event 300", d);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err.rfind("analyze-morphology: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("--event-index"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d / "a.csv"));
+  r = run("analyze-morphology", "'" + (d / "in.txt") + "' --csv '" + (d / "a.csv") + "' --event-index 300", d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(slurp(d / "a.csv").find(",300,"), std::string::npos) << "the event column carries the index given";
 }

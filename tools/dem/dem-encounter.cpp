@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   app.add_option("--config", config, "run configuration (JSON)")->required();
   app.add_option("--snapshot", snapshot, "population snapshot the event was drawn from (HDF5)")->required();
   app.add_option("--event", event, "event (JSON, from mc-schedule)");
-  app.add_option("--out", out, "encounter result to write (HDF5)")->required();
+  app.add_option("-o,--out", out, "encounter result to write (HDF5)")->required();
   app.add_option("--model", opt.model, "override dem.model of the config")
       ->check(CLI::IsMember({"stokesian", "ballistic", "merge"}));
   app.add_option("--integrator", opt.integrator, "override dem.integrator of the config")
@@ -38,8 +38,9 @@ int main(int argc, char** argv) {
                  "write a trajectory: X.xyz extended XYZ (um; OVITO, ASE), X.xdmf or X.h5 the pair X.xdmf + X.h5 "
                  "(SI; ParaView); docs/formats.md");
   app.add_option("--stride", opt.trajectory_stride, "steps between trajectory frames")->capture_default_str();
-  app.add_flag("--single", single, "single-aggregate mode: --aggregate ID alone in shear for --duration");
-  app.add_option("--aggregate", aggregate, "aggregate id for --single");
+  app.add_flag("--single", single, "single-aggregate mode: --aggregate-id ID alone in shear for --duration");
+  app.add_option("--aggregate-id", aggregate, "id of the aggregate for --single");
+  add_renamed_option(app, "--aggregate", "--aggregate-id ID");
   app.add_flag("--quiet", quiet, "no progress on stderr");
   return run_tool(app, "dem-encounter", argc, argv, [&] {
     opt.quiet = quiet;
@@ -54,11 +55,29 @@ int main(int argc, char** argv) {
     outputs.insert(outputs.begin(), {out, opt.failure_dump_path});
     require_distinct_paths({config, snapshot, event}, outputs);
     const RunConfig cfg = load_config(config);
+    // An option the chosen mode does not use is an error, not silently ignored.
+    const std::string model = single ? "stokesian" : opt.model.empty() ? cfg.dem.model : opt.model;
+    if (single && (app.count("--model") || !event.empty()))
+      fail(ErrorKind::Usage,
+           "--single simulates one aggregate with the stokesian model: it takes no --model or --event");
+    if (!single && app.count("--aggregate-id")) fail(ErrorKind::Usage, "--aggregate-id is for --single");
+    if (model != "stokesian") {
+      for (const char* o : {"--trajectory", "--integrator", "--duration"})
+        if (app.count(o))
+          fail(ErrorKind::Usage, std::string(o) + " needs the stokesian model: the " + model +
+                                     " model has no time steps (it moves j rigidly to its first contact)");
+    }
+    if (app.count("--stride") && opt.trajectory_path.empty())
+      fail(ErrorKind::Usage, "--stride sets the steps between trajectory frames: it needs --trajectory");
     require_writable_folder(out);  // before the simulation, not after it
     const Population pop = read_population(snapshot);
     check_run_invariants(pop, snapshot);
     if (single) {
-      if (aggregate < 0 || opt.duration < 0) fail(ErrorKind::Usage, "--single needs --aggregate ID and --duration T");
+      if (pop.config_digest != cfg.digest)
+        fail(ErrorKind::Mismatch, snapshot + ": the snapshot was made with another configuration than " + config +
+                                      " (config digest " + pop.config_digest + " vs " + cfg.digest + ")");
+      if (aggregate < 0 || opt.duration < 0)
+        fail(ErrorKind::Usage, "--single needs --aggregate-id ID and --duration T");
       if (opt.duration > dem::kMaxEncounterDuration)
         fail(ErrorKind::Usage, "--duration exceeds the limit of " + std::to_string(dem::kMaxEncounterDuration) +
                                    " (1/gammadot)");

@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
   shearagg::add_standard_flags(app);
   std::string input = "-", output = "-";
   app.add_option("input", input, "input JSON file ('-' = stdin)");
-  app.add_option("-o,--output", output, "output JSON file ('-' = stdout)");
+  app.add_option("-o,--out", output, "output JSON file ('-' = stdout)");
+  shearagg::add_renamed_option(app, "--output", "-o/--out");
   return shearagg::run_tool(app, "stokes-probe", argc, argv, [&] {
     shearagg::require_distinct_paths({input}, {output});
     std::string text;

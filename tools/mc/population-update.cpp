@@ -6,6 +6,7 @@
 #include "core/config.hpp"
 #include "dem/result_check.hpp"
 #include "mc/monte_carlo.hpp"
+#include "population/handmade.hpp"
 #include "population/snapshot_io.hpp"
 #include "tool_main.hpp"
 
@@ -28,28 +29,35 @@ int main(int argc, char** argv) {
   using namespace shearagg;
   CLI::App app{
       "population-update: create the initial population (--init) or apply one encounter result.\n"
-      "--init: N0 monomers, DeltaV = N0 (4/3) pi a^3 / phi (docs/model.md section 2).\n"
+      "--init: N0 monomers, DeltaV = N0 (4/3) pi a^3 / phi (docs/model.md section 2); with --aggregates FILE\n"
+      "the aggregates of a text aggregate list instead (analyze-morphology's format, N0 = its particles; bonds\n"
+      "by the DEM's contact rule, population-B springs unstrained; docs/tools.md).\n"
       "Update: replaces the event's pair by the aggregates the encounter returns, advances time by the\n"
       "waiting time, doubles DeltaV and clones every aggregate when N_a < doubling_threshold * N0, and\n"
       "appends a history row. Refuses an encounter result that does not match the event and snapshot."};
   add_standard_flags(app);
-  std::string config, snapshot, event, encounter, out, csv;
+  std::string config, snapshot, event, encounter, out, csv, aggregates;
   bool init = false;
   app.add_flag("--init", init, "create the initial population from the config");
   app.add_option("--config", config, "run configuration (JSON)")->required();
   app.add_option("--snapshot", snapshot, "current population snapshot (HDF5)");
   app.add_option("--event", event, "event (JSON, from mc-schedule)");
   app.add_option("--encounter", encounter, "encounter result (HDF5, from dem-encounter)");
-  app.add_option("--out", out, "next population snapshot to write (HDF5)")->required();
+  app.add_option("--aggregates", aggregates,
+                 "with --init: the initial aggregates, a text aggregate list ('<aggregate_id> <x> <y> <z>' per "
+                 "particle, optional 'units a|m', 'radius <m>', 'bond <id> <p> <q>'; docs/morphology.md)");
+  app.add_option("-o,--out", out, "next population snapshot to write (HDF5)")->required();
   app.add_option("--history-csv", csv, "also write the whole history table as CSV (SI units)");
   return run_tool(app, "population-update", argc, argv, [&] {
-    require_distinct_paths({config, snapshot, event, encounter}, {out, csv});
+    require_distinct_paths({config, snapshot, event, encounter, aggregates}, {out, csv});
+    if (init && (!snapshot.empty() || !event.empty() || !encounter.empty()))
+      fail(ErrorKind::Usage, "--init takes no --snapshot, --event or --encounter");
+    if (!init && !aggregates.empty())
+      fail(ErrorKind::Usage, "--aggregates gives the initial population: it needs --init");
     const RunConfig cfg = load_config(config);
     Population pop;
     if (init) {
-      if (!snapshot.empty() || !event.empty() || !encounter.empty())
-        fail(ErrorKind::Usage, "--init takes no --snapshot, --event or --encounter");
-      pop = mc::initial_population(cfg);
+      pop = aggregates.empty() ? mc::initial_population(cfg) : read_population_text(cfg, aggregates, config);
     } else {
       if (snapshot.empty() || event.empty() || encounter.empty())
         fail(ErrorKind::Usage, "an update needs --snapshot, --event and --encounter (or use --init)");

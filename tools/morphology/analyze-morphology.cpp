@@ -39,7 +39,10 @@ int main(int argc, char** argv) {
   app.add_option("--ar-min-size", ar_min, "AR distribution over aggregates with P >= this (default 5)");
   app.add_option("--ar-bin-width", ar_bin, "AR histogram bin width, bins start at AR = 1 (default 0.1)");
   auto* o_real = app.add_option("--realization", realization, "realization label written to the outputs (default: snapshot seed, else 'default')");
-  auto* o_event = app.add_option("--event", event, "number of encounter events completed (default: from the snapshot, text -1 = unknown)");
+  auto* o_event = app.add_option(
+      "--event-index", event, "number of encounter events completed (default: from the snapshot, text -1 = unknown)");
+  add_renamed_option(app, "--event",
+                     "--event-index N (an event count here; --event is an event file in dem-encounter)");
 
   return run_tool(app, "analyze-morphology", argc, argv, [&] {
     if (csv.empty() && json_out.empty() && stats_out.empty())

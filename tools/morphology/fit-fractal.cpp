@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   double conf = 0.95;
   app.add_option("inputs", inputs, "morphology CSV tables and/or HDF5 snapshots")->required();
-  app.add_option("-o,--output", out, "fit result (JSON) to write")->required();
+  app.add_option("-o,--out", out, "fit result (JSON) to write")->required();
+  add_renamed_option(app, "--output", "-o/--out");
   app.add_option("--min-size", min_size, "use aggregates with P >= this (default 8)");
   app.add_option("--every", every, "use inputs whose event count is a multiple of this (default 100; 0 = all inputs)");
   app.add_option("--rg", rgdef, "radius of gyration: point (E21, point masses, default) | sphere (with 3/5 a^2 self-term)")
