@@ -8,3 +8,6 @@ shearagg_add_bench(bench_mc_cycle SOURCES bench_mc_cycle.cpp DEPS shearagg_dem)
 if(TARGET bench_mc_cycle)
   target_compile_definitions(bench_mc_cycle PRIVATE SHEARAGG_TOOL_DIR="${PROJECT_BINARY_DIR}/tools")
 endif()
+# Issue 12's bad-input corpus: every tool against every class of bad input (one table each).
+shearagg_add_test(test_bad_input_corpus SOURCES test_bad_input_corpus.cpp LABELS "tool;mc;dem;morphology;hydro")
+add_dependencies(test_bad_input_corpus mc-schedule population-update dem-encounter analyze-morphology fit-fractal stokes-probe)
