@@ -365,6 +365,7 @@ TEST_F(BadInputCorpus, EveryToolRefusesEveryClassOfBadInputInEverySlot) {
         expect_refused(t.tool, args, bad->code, {name, bad->item}, out);
         fs::remove(p(name));
       }
+  RecordProperty("cases", cases_);
   EXPECT_GT(cases_, 100) << "the corpus runs every tool against every class";
 }
 
