@@ -6,7 +6,7 @@
 #include "core/error.hpp"
 #include "dem/explicit_paper.hpp"
 #include "dem/failure_dump.hpp"
-#include "dem/implicit_ros2.hpp"
+#include "dem/rosenbrock_w.hpp"
 
 namespace shearagg::dem {
 
@@ -82,10 +82,28 @@ void FlexibleState::finish(double wall_seconds) {
   rep.wall_seconds = wall_seconds;
 }
 
+namespace {
+// The flexible integrators by name (the value of dem.integrator).
+const char* const kFlexibleNames[] = {"implicit", "implicit-ros34pw2", "explicit-paper"};
+}  // namespace
+
+bool is_flexible_integrator(const std::string& name) {
+  for (const char* n : kFlexibleNames)
+    if (name == n) return true;
+  return false;
+}
+
+std::string flexible_integrator_names() {
+  std::string s;
+  for (const char* n : kFlexibleNames) s += (s.empty() ? "" : ", ") + std::string(n);
+  return s;
+}
+
 std::unique_ptr<FlexibleIntegrator> make_flexible_integrator(const std::string& name, FlexibleState& st) {
-  if (name == "implicit") return std::make_unique<ImplicitRos2>(st);
+  if (name == "implicit") return std::make_unique<RosenbrockW>(st, ros2_tableau());
+  if (name == "implicit-ros34pw2") return std::make_unique<RosenbrockW>(st, ros34pw2_tableau());
   if (name == "explicit-paper") return std::make_unique<ExplicitPaper>(st);
-  fail(ErrorKind::Usage, "unknown flexible integrator '" + name + "' (implicit, explicit-paper)");
+  fail(ErrorKind::Usage, "unknown flexible integrator '" + name + "' (" + flexible_integrator_names() + ")");
 }
 
 DemReport run_flexible(FlexibleState& st, FlexibleIntegrator& integrator, double duration) {

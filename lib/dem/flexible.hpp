@@ -3,7 +3,8 @@
 // that drives one over an encounter. Each integrator is its own class:
 //   explicit_paper.hpp  "explicit-paper", explicit Euler with the E19 step (the yardstick
 //                       of the published method);
-//   implicit_ros2.hpp   "implicit" (default), the Rosenbrock W-method ROS2.
+//   rosenbrock_w.hpp    "implicit" (default), the Rosenbrock W-method ROS2, and
+//                       "implicit-ros34pw2", the third-order W-method ROS34PW2.
 // The rigid-cluster integrator (rigid_clusters.hpp) hands over to these.
 // Internal units (core/units.hpp); gammadot = 1.
 #pragma once
@@ -79,7 +80,9 @@ class FlexibleIntegrator {
   FlexibleState& st_;
 };
 
-// "implicit" or "explicit-paper" (Error(Usage) otherwise).
+// "implicit", "implicit-ros34pw2" or "explicit-paper" (Error(Usage) otherwise).
+bool is_flexible_integrator(const std::string& name);
+std::string flexible_integrator_names();  // for messages: "implicit, implicit-ros34pw2, explicit-paper"
 std::unique_ptr<FlexibleIntegrator> make_flexible_integrator(const std::string& name, FlexibleState& st);
 
 // Advances st to t = duration with the integrator; the report of the run.

@@ -7,7 +7,7 @@
 
 #include "core/error.hpp"
 #include "dem/flexible.hpp"
-#include "dem/implicit_ros2.hpp"
+#include "dem/rosenbrock_w.hpp"
 #include "dem/rigid_clusters.hpp"
 #include "dem/trajectory.hpp"
 
@@ -66,8 +66,8 @@ double encounter_duration(const Event& ev, double n_rot) {
 }
 
 DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, const DemSettings& s) {
-  if (s.integrator != "implicit" && s.integrator != "explicit-paper" && s.integrator != "rigid")
-    fail(ErrorKind::Usage, "unknown integrator '" + s.integrator + "' (implicit, explicit-paper, rigid)");
+  if (s.integrator != "rigid" && !is_flexible_integrator(s.integrator))
+    fail(ErrorKind::Usage, "unknown integrator '" + s.integrator + "' (" + flexible_integrator_names() + ", rigid)");
   const auto wall0 = Clock::now();
   std::unique_ptr<TrajectoryWriter> traj;
   if (!s.trajectory_path.empty())
@@ -100,7 +100,7 @@ DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, 
       si.integrator = "implicit";
       const double t_end = std::min(duration, rr.stopped_at + window);
       FlexibleState st(sys, cfg, si, traj.get(), rr.stopped_at);
-      ImplicitRos2 integ(st);
+      RosenbrockW integ(st, ros2_tableau());
       rep.append(run_flexible(st, integ, t_end));
       rep.rigid_flexible_time += t_end - rr.stopped_at;
       t = t_end;

@@ -10,6 +10,7 @@ shearagg_add_bench(dem_reference SOURCES dem_reference.cpp DEPS shearagg_dem)
 shearagg_add_bench(bench_dem_population SOURCES bench_dem_population.cpp DEPS shearagg_dem)
 shearagg_add_test(test_dem_rigid SOURCES test_dem_rigid.cpp DEPS shearagg_dem LABELS "unit;dem")
 shearagg_add_test(test_event_location SOURCES test_event_location.cpp DEPS shearagg_dem LABELS "unit;dem")
+shearagg_add_test(test_rosenbrock_tableau SOURCES test_rosenbrock_tableau.cpp DEPS shearagg_dem LABELS "unit;dem")
 shearagg_add_test(test_trajectory SOURCES test_trajectory.cpp DEPS shearagg_dem LABELS "tool;dem")
 add_dependencies(test_trajectory dem-encounter mc-schedule population-update)
 # The trajectories read back by meshio (XDMF) and ASE (extended XYZ) with Debian's Python.

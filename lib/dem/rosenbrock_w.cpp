@@ -1,8 +1,10 @@
-#include "dem/implicit_ros2.hpp"
+#include "dem/rosenbrock_w.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
 
 #include "dem/event_location.hpp"
 
@@ -12,8 +14,6 @@ namespace {
 
 using VecX = Eigen::VectorXd;
 using MatX = Eigen::MatrixXd;
-
-constexpr double kGammaRos2 = 1.0 + 0.70710678118654752440;  // ROS2: gamma = 1 + 1/sqrt(2)
 
 // Factorization of the symmetric stage matrix: Cholesky when positive definite (half
 // the cost of LU), partial-pivoting LU otherwise.
@@ -35,21 +35,87 @@ class StageSolver {
 
 }  // namespace
 
-double ImplicitRos2::attempt(double h, double t_end) {
+RosenbrockTableau RosenbrockTableau::from_classical(std::string name, const MatX& alpha, const MatX& Gamma,
+                                                    const VecX& b, const VecX& bhat, int embedded_order) {
+  RosenbrockTableau t;
+  t.name = std::move(name);
+  t.stages = static_cast<int>(b.size());
+  t.gamma = Gamma(0, 0);
+  t.embedded_order = embedded_order;
+  const MatX Ginv = t.gamma * Gamma.triangularView<Eigen::Lower>().solve(MatX::Identity(t.stages, t.stages));
+  const MatX a = alpha * Ginv;
+  const VecX m = Ginv.transpose() * b, e = Ginv.transpose() * (b - bhat);
+  t.a.assign(static_cast<size_t>(t.stages), {});
+  t.c.assign(static_cast<size_t>(t.stages), {});
+  for (int i = 0; i < t.stages; ++i)
+    for (int j = 0; j < i; ++j) {
+      t.a[i].push_back(a(i, j));
+      t.c[i].push_back(-Ginv(i, j));
+    }
+  t.m.assign(m.data(), m.data() + m.size());
+  t.e.assign(e.data(), e.data() + e.size());
+  return t;
+}
+
+// ROS2 in the form of Verwer et al. (1999), which is already the transformed one:
+// Y_2 = y_n + h v_1, (I - gamma h W) v_2 = f(Y_2) - 2 v_1, y_{n+1} = y_n + h (3/2 v_1 +
+// 1/2 v_2); embedded first-order solution y_n + h v_1.
+const RosenbrockTableau& ros2_tableau() {
+  static const RosenbrockTableau t = [] {
+    RosenbrockTableau r;
+    r.name = "ROS2";
+    r.stages = 2;
+    r.gamma = 1.0 + 0.70710678118654752440;  // 1 + 1/sqrt(2)
+    r.a = {{}, {1.0}};
+    r.c = {{}, {-2.0}};
+    r.m = {1.5, 0.5};
+    r.e = {0.5, 0.5};
+    r.embedded_order = 1;
+    return r;
+  }();
+  return t;
+}
+
+// ROS34PW2, Rang & Angermann (2005), BIT Numer. Math. 45:761-787 (the classical
+// coefficients alpha_ij, gamma_ij, b_i and the embedded bhat_i, 16 digits as published).
+const RosenbrockTableau& ros34pw2_tableau() {
+  static const RosenbrockTableau t = [] {
+    const double g = 4.3586652150845900e-01;
+    MatX alpha = MatX::Zero(4, 4), Gam = MatX::Zero(4, 4);
+    alpha(1, 0) = 8.7173304301691801e-01;
+    alpha(2, 0) = 8.4457060015369423e-01;
+    alpha(2, 1) = -1.1299064236484185e-01;
+    alpha(3, 2) = 1.0;
+    Gam.diagonal().setConstant(g);
+    Gam(1, 0) = -8.7173304301691801e-01;
+    Gam(2, 0) = -9.0338057013044082e-01;
+    Gam(2, 1) = 5.4180672388095326e-02;
+    Gam(3, 0) = 2.4212380706095346e-01;
+    Gam(3, 1) = -1.2232505839045147e+00;
+    Gam(3, 2) = 5.4526025533510214e-01;
+    VecX b(4), bh(4);
+    b << 2.4212380706095346e-01, -1.2232505839045147e+00, 1.5452602553351020e+00, 4.3586652150845900e-01;
+    bh << 3.7810903145819369e-01, -9.6042292212423178e-02, 0.5, 2.1793326075422950e-01;
+    return RosenbrockTableau::from_classical("ROS34PW2", alpha, Gam, b, bh, 2);
+  }();
+  return t;
+}
+
+double RosenbrockW::attempt(double h, double t_end) {
   // The collapse check applies to the controller's step, not to the clip at the end.
   if (h < st_.s.dt_min) st_.numerical("time step collapsed to " + std::to_string(h) + " (1/gammadot)");
   return step(std::min(h, t_end - st_.t));
 }
 
 // One attempted step of size h; returns the next step size to try.
-double ImplicitRos2::step(double h) {
+double RosenbrockW::step(double h) {
   if (!hydro_current_) {
     st_.hs.set_positions(st_.x);
     R_ = st_.hs.R_FU();
     rfe_ = st_.hs.R_FE_E(1.0);
     st_.ff.evaluate(st_.x, st_.contacts, f_, &jac_);
     normal_stiffness_only(jac_);
-    b0_ = R_ * undisturbed_velocity(st_.x) + f_ + rfe_;
+    b0_ = R_ * undisturbed_velocity(st_.x) + f_ + rfe_;  // R f(y_n)
     hydro_current_ = true;
   }
   // Stage matrix A = R - gamma h sym(J_c): the W-method's Jacobian approximation is
@@ -58,41 +124,55 @@ double ImplicitRos2::step(double h) {
   // stiff) and the antisymmetric part of the population-B spring blocks (E13-E14 are a
   // gradient up to O(|xi|/2a)). A is then symmetric, and positive definite unless an
   // attractive vdW pair is stiffer than its resistance over gamma h: Cholesky, with LU
-  // as the fallback.
+  // as the fallback. A W-method keeps its order for any such approximation.
   MatX A = R_;
-  const double gh = kGammaRos2 * h;
+  const double gh = tab_.gamma * h;
   jac_.add_to(A, -gh);
   A = (0.5 * (A + A.transpose())).eval();
   const StageSolver stage(A);
-  const VecX k1 = stage.solve(b0_);
-  if (!k1.allFinite()) st_.numerical("non-finite stage 1 of the implicit step");
-  // Stage point y_n + h k1 (rods turned with it); guard the vdW singularity there.
-  std::vector<Vec3> xs(st_.x), ths(static_cast<size_t>(st_.n));
-  for (int b = 0; b < st_.n; ++b) {
-    xs[b] += h * k1.segment<3>(6 * b);
-    ths[b] = h * k1.segment<3>(6 * b + 3);
+  const int ns = tab_.stages;
+  std::vector<VecX> v(static_cast<size_t>(ns));
+  v[0] = stage.solve(b0_);
+  if (!v[0].allFinite()) st_.numerical("non-finite stage 1 of the implicit step");
+  std::vector<Vec3> xs, ths(static_cast<size_t>(st_.n));
+  for (int i = 1; i < ns; ++i) {
+    // Stage point Y_i = y_n + h sum_j a_ij v_j (rods turned with it); guard the vdW
+    // singularity there.
+    VecX dy = tab_.a[i][0] * v[0];
+    for (int j = 1; j < i; ++j) dy += tab_.a[i][j] * v[static_cast<size_t>(j)];
+    xs = st_.x;
+    for (int b = 0; b < st_.n; ++b) {
+      xs[b] += h * dy.segment<3>(6 * b);
+      ths[b] = h * dy.segment<3>(6 * b + 3);
+    }
+    const double frac = crossing_fraction(st_.ff, st_.contacts, st_.x, xs, 0.5 * st_.model.z0);
+    if (frac < 1) return reject(h * std::max(0.02, 0.9 * frac), RejectCause::StageOverlap);
+    contact::ContactSet cs = st_.contacts;
+    if (st_.model.springs) st_.ff.advance_springs(st_.x, xs, ths, cs);
+    VecX fs;
+    st_.ff.evaluate(xs, cs, fs);
+    linearize_contacts(xs, fs);
+    // f(Y_i) = V(Y_i): the hydrodynamics is re-evaluated at the stage point (the
+    // lubrication of a rotating contact must turn with the pair; a resistance frozen at
+    // y_n would resist the rotation in the old normal direction).
+    st_.hs.set_positions(xs);
+    VecX rhs = st_.hs.solve_free(fs, 1.0).U_Omega;
+    for (int j = 0; j < i; ++j) rhs += tab_.c[i][j] * v[static_cast<size_t>(j)];
+    v[static_cast<size_t>(i)] = stage.solve(R_ * rhs);
+    if (!v[static_cast<size_t>(i)].allFinite())
+      st_.numerical("non-finite stage " + std::to_string(i + 1) + " of the implicit step");
   }
-  double frac = crossing_fraction(st_.ff, st_.contacts, st_.x, xs, 0.5 * st_.model.z0);
-  if (frac < 1) return reject(h * std::max(0.02, 0.9 * frac), RejectCause::StageOverlap);
-  contact::ContactSet cs = st_.contacts;
-  if (st_.model.springs) st_.ff.advance_springs(st_.x, xs, ths, cs);
-  VecX fs;
-  st_.ff.evaluate(xs, cs, fs);
-  linearize_contacts(xs, fs);
-  // Stage 2 needs f(y_n + h k1) = V(y*): the hydrodynamics is re-evaluated at the
-  // stage point (the lubrication of a rotating contact must turn with the pair; a
-  // resistance frozen at y_n would resist the rotation in the old normal direction).
-  st_.hs.set_positions(xs);
-  const VecX fstar = st_.hs.solve_free(fs, 1.0).U_Omega;
-  const VecX b1 = R_ * (fstar - 2.0 * k1);
-  const VecX k2 = stage.solve(b1);
-  if (!k2.allFinite()) st_.numerical("non-finite stage 2 of the implicit step");
-  const VecX step = h * (1.5 * k1 + 0.5 * k2);
-  // Embedded first-order estimate y_high - (y_n + h k1), filtered through the stage
-  // matrix (Shampine's filter: err <- (I - gamma h J)^-1 err, i.e. A^-1 R err here) so
-  // that stiff components in quasi-equilibrium (JKR normal mode, springs) do not
-  // dictate the step.
-  const VecX err_raw = 0.5 * h * (k1 + k2);
+  // The first two terms as one expression: for ROS2 this is the rounding of the
+  // two-stage code it replaced (golden encounters bit-identical).
+  VecX incr = tab_.m[0] * v[0] + tab_.m[1] * v[1];
+  for (int i = 2; i < ns; ++i) incr += tab_.m[i] * v[static_cast<size_t>(i)];
+  const VecX step = h * incr;
+  // Embedded estimate y_high - y_low, filtered through the stage matrix (Shampine's
+  // filter: err <- (I - gamma h J)^-1 err, i.e. A^-1 R err here) so that stiff
+  // components in quasi-equilibrium (JKR normal mode, springs) do not dictate the step.
+  VecX eincr = tab_.e[0] * v[0] + tab_.e[1] * v[1];
+  for (int i = 2; i < ns; ++i) eincr += tab_.e[i] * v[static_cast<size_t>(i)];
+  const VecX err_raw = h * eincr;
   const VecX err = stage.solve(R_ * err_raw);
   std::vector<Vec3> xn(st_.x), theta(static_cast<size_t>(st_.n));
   for (int b = 0; b < st_.n; ++b) {
@@ -101,7 +181,7 @@ double ImplicitRos2::step(double h) {
   }
   remove_bond_chords(xn);
   // Event location: no pair may pass a switch gap by more than event_tol.
-  frac = crossing_fraction(st_.ff, st_.contacts, st_.x, xn, st_.event_tol);
+  double frac = crossing_fraction(st_.ff, st_.contacts, st_.x, xn, st_.event_tol);
   if (frac < 1) return reject(h * std::max(0.02, 0.98 * frac), RejectCause::ContactEvent);
   // Approach resolution: a pair not in contact closes at most approach_fraction of
   // its gap per step (plus event_tol), so vdW capture near contact is resolved.
@@ -110,7 +190,7 @@ double ImplicitRos2::step(double h) {
   int which = 0;
   const double e = error_norm(err, err_raw, &which);
   if (!(e <= 1.0))
-    return reject(h * std::max(0.2, 0.9 / std::sqrt(std::max(e, 1e-300))), static_cast<RejectCause>(which));
+    return reject(h * std::max(0.2, 0.9 / error_root(std::max(e, 1e-300))), static_cast<RejectCause>(which));
   ++st_.rep.limited_by[static_cast<size_t>(which)];
   st_.accept(xn, theta, h);
   hydro_current_ = false;
@@ -118,8 +198,12 @@ double ImplicitRos2::step(double h) {
   // controller (Gustafsson) was measured: fewer rejections but as many attempts.
   const double grow_max = after_reject_ ? 1.0 : 4.0;
   after_reject_ = false;
-  const double grow = e > 0 ? 0.9 / std::sqrt(e) : 4.0;
+  const double grow = e > 0 ? 0.9 / error_root(e) : 4.0;
   return std::min(st_.s.dt_max, h * std::min(grow_max, std::max(0.2, grow)));
+}
+
+double RosenbrockW::error_root(double e) const {
+  return tab_.embedded_order == 1 ? std::sqrt(e) : std::pow(e, 1.0 / (tab_.embedded_order + 1));
 }
 
 // The JKR normal force of pairs in contact is the stiff part of the problem
@@ -133,7 +217,7 @@ double ImplicitRos2::step(double h) {
 // by F (n* - n_n) = O(F Omega h), a first-order error in f at the stage point
 // (measured: 2.3-2.9x more steps for 8-30x larger errors, docs/dem.md). The next step evaluates
 // the full nonlinear force again, so the bond length is restored.
-void ImplicitRos2::linearize_contacts(const std::vector<Vec3>& xs, VecX& fs) const {
+void RosenbrockW::linearize_contacts(const std::vector<Vec3>& xs, VecX& fs) const {
   for (const auto& c : st_.contacts.pairs()) {
     const Vec3 ds = xs[c.b] - xs[c.a];
     const double rs = ds.norm();
@@ -158,7 +242,7 @@ void ImplicitRos2::linearize_contacts(const std::vector<Vec3>& xs, VecX& fs) con
 // normal mode, which changes from step to step (chord error); kept in the stage
 // matrix it damps the slow rotation of bonded pairs spuriously and ruins the error
 // estimate (measured: 300x more steps for a tumbling doublet next to a monomer).
-void ImplicitRos2::normal_stiffness_only(contact::Jacobian& J) const {
+void RosenbrockW::normal_stiffness_only(contact::Jacobian& J) const {
   for (auto& blk : J.central) {
     if (!st_.contacts.contains(blk.a, blk.b)) continue;
     const Vec3 d = st_.x[blk.b] - st_.x[blk.a];
@@ -178,13 +262,13 @@ void ImplicitRos2::normal_stiffness_only(contact::Jacobian& J) const {
 // stiffness keeps the W-method's order; the tangent is kept everywhere else (the
 // compressed side, where Newton converges monotonically, and the pull-off branch,
 // where the tangent is what lets a loaded contact break).
-double ImplicitRos2::contact_stiffness(double h, const contact::ForceAndSlope& f) const {
+double RosenbrockW::contact_stiffness(double h, const contact::ForceAndSlope& f) const {
   if (h <= h_eq_ || f.slope >= 0) return f.slope;
   const double secant = f.force / (h - h_eq_);
   return secant < f.slope ? secant : f.slope;
 }
 
-ImplicitRos2::ImplicitRos2(FlexibleState& st) : FlexibleIntegrator(st) {
+RosenbrockW::RosenbrockW(FlexibleState& st, const RosenbrockTableau& tab) : FlexibleIntegrator(st), tab_(tab) {
   // Zero-load equilibrium gap of a contact (F_JKR(h_eq) = 0, E10-E11), by bisection
   // between a compressed state (repulsive) and h = 0 (adhesive).
   double lo = -0.05, hi = 0.0;  // units of a; h_eq ~ -6e-4 a for the reference particles
@@ -206,7 +290,7 @@ ImplicitRos2::ImplicitRos2(FlexibleState& st) : FlexibleIntegrator(st) {
 // estimate. The chord is removed along the new normal (half on each particle): the
 // normal gap then follows the linearized normal motion, n_old . (dx_b - dx_a), which
 // is what the implicit stage solved for. O(h^2), geometric, no physics changed.
-void ImplicitRos2::remove_bond_chords(std::vector<Vec3>& xn) const {
+void RosenbrockW::remove_bond_chords(std::vector<Vec3>& xn) const {
   for (const auto& c : st_.contacts.pairs()) {
     const Vec3 r0 = st_.x[c.b] - st_.x[c.a];
     const Vec3 n0 = r0.normalized();
@@ -219,7 +303,7 @@ void ImplicitRos2::remove_bond_chords(std::vector<Vec3>& xn) const {
   }
 }
 
-double ImplicitRos2::reject(double h_new, RejectCause why) {
+double RosenbrockW::reject(double h_new, RejectCause why) {
   after_reject_ = true;
   ++st_.rep.rejected;
   ++st_.rep.rejected_by[static_cast<size_t>(why)];
@@ -229,7 +313,7 @@ double ImplicitRos2::reject(double h_new, RejectCause why) {
 // Scaled local error: particle displacements against tol (a), rotations against tol
 // (rad, population B only: rotation matters through the rods), and the normal gap of
 // close pairs not in contact against gap_rtol * gap + event_tol.
-double ImplicitRos2::error_norm(const VecX& err, const VecX& err_raw, int* which) const {
+double RosenbrockW::error_norm(const VecX& err, const VecX& err_raw, int* which) const {
   double e = 0;
   *which = 0;
   auto take = [&](double v, int w) {
