@@ -4,7 +4,8 @@
 //   explicit_paper.hpp  "explicit-paper", explicit Euler with the E19 step (the yardstick
 //                       of the published method);
 //   rosenbrock_w.hpp    "implicit" (default), the Rosenbrock W-method ROS2, and
-//                       "implicit-ros34pw2", the third-order W-method ROS34PW2.
+//                       "implicit-ros34pw2", the third-order W-method ROS34PW2
+//                       (in development: DemSettings only, not a configuration value).
 // The rigid-cluster integrator (rigid_clusters.hpp) hands over to these.
 // Internal units (core/units.hpp); gammadot = 1.
 #pragma once

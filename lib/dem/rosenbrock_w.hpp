@@ -5,13 +5,17 @@
 //                             Jacobian approximation, embedded first-order estimate;
 //   "implicit-ros34pw2"       ROS34PW2 (Rang & Angermann 2005, BIT 45:761): 4 stages,
 //                             L-stable, stiffly accurate, third order for any Jacobian
-//                             approximation, embedded second-order estimate.
+//                             approximation, embedded second-order estimate. IN
+//                             DEVELOPMENT, not a configuration value (DemSettings only):
+//                             3-5x fewer steps but 2-2.4x the cost per attempt, and not
+//                             yet as close to the yardstick on whole encounters
+//                             (docs/dem.md "Third-order W-method").
 // Every stage solves with the same stage matrix A = R - gamma h sym(J_c): J_c the
 // analytic Jacobian of the colloidal forces, normal stiffness only for pairs in contact.
 // The hydrodynamics is re-evaluated at every stage point. The embedded error estimate is
 // filtered through A, with step-size control; event location (event_location.hpp)
 // shortens a step that would carry a pair past a contact switch. Choices and
-// measurements: docs/dem.md "The implicit integrator" and "Third-order tumbling".
+// measurements: docs/dem.md "The implicit integrator" and "Third-order W-method".
 #pragma once
 #include <Eigen/Dense>
 #include <string>

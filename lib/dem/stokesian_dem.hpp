@@ -8,7 +8,7 @@
 //
 // The integrators, each its own class (flexible.hpp): "explicit-paper" (E19, the
 // published yardstick, explicit_paper.hpp) and "implicit" (default, the Rosenbrock
-// W-method ROS2, implicit_ros2.hpp); event location in event_location.hpp, the failure
+// W-method ROS2, rosenbrock_w.hpp); event location in event_location.hpp, the failure
 // dump in failure_dump.hpp, trajectories in trajectory.hpp. This header is the entry
 // point: settings, report, E20 duration, simulate().
 // Internal units (core/units.hpp); gammadot = 1.
@@ -29,8 +29,9 @@ struct DemSettings {
   // Made only from a run configuration (the schema holds every configurable default):
   // these four come from it; the caller may override any field afterwards.
   static DemSettings from_config(const RunConfig& cfg);
-  // "implicit" | "explicit-paper" | "rigid" (development only: not a configuration value
-  // yet, rigid_clusters.hpp and docs/dem.md "Rigid clusters (in development)")
+  // "implicit" | "explicit-paper" | "implicit-ros34pw2" | "rigid" (the last two development
+  // only, not configuration values yet: rosenbrock_w.hpp, rigid_clusters.hpp and
+  // docs/dem.md "Third-order W-method", "Rigid clusters (in development)")
   std::string integrator;               // dem.integrator
   double dt_base = 0;                   // dem.dt_base: E19 base step dt_b (internal)
   double tol = 0;                       // dem.rel_tol: local error tolerance, units of a (rad for rotations)

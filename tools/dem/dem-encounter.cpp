@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   app.add_option("--model", opt.model, "override dem.model of the config")
       ->check(CLI::IsMember({"stokesian", "ballistic", "merge"}));
   app.add_option("--integrator", opt.integrator, "override dem.integrator of the config")
-      ->check(CLI::IsMember({"implicit", "implicit-ros34pw2", "explicit-paper"}));
+      ->check(CLI::IsMember({"implicit", "explicit-paper"}));
   app.add_option("--duration", opt.duration, "simulated time in units of 1/gammadot (default: E20)");
   app.add_option("--trajectory", opt.trajectory_path,
                  "write a trajectory: X.xyz extended XYZ (um; OVITO, ASE), X.xdmf or X.h5 the pair X.xdmf + X.h5 "
