@@ -1,7 +1,7 @@
 # shearagg quick run: the workflow's default configuration (docs/workflow.md).
 # Both populations, a smaller system (N0 = 24) and fewer events than the reference run,
 # two realizations each, with the Stokesian-dynamics DEM at a looser integrator tolerance
-# (dem.rel_tol = 1e-4 instead of 1e-5: same outcomes, ~0.1 a phase error of a tumble,
+# (dem.abs_tol = 1e-4 instead of 1e-5: same outcomes, ~0.1 a phase error of a tumble,
 # docs/dem.md); sized to finish in well under 15 minutes on a 2-core machine.
 run: quick
 variants:                 # name: population model + model overrides (docs/workflow.md)
@@ -28,4 +28,4 @@ model:
     n0: 24
   dem:
     model: stokesian
-    rel_tol: 1.0e-4
+    abs_tol: 1.0e-4

@@ -3,4 +3,4 @@
 # force-field assembly with the analytic Jacobian. docs/contact.md documents it.
 shearagg_add_module(contact
   SOURCES params.cpp vdw.cpp jkr.cpp springs.cpp force_field.cpp
-  DEPS shearagg_core)
+  DEPS shearagg_core shearagg_population)

@@ -52,21 +52,15 @@ void ContactParams::validate() const {
 }
 
 YieldRule parse_yield_rule(const std::string& name, const std::string& key) {
-  if (name == "reanchor") return YieldRule::Reanchor;
-  if (name == "cap") return YieldRule::Cap;
+  if (const auto rule = setting_from_name<YieldRule>(name)) return *rule;
   fail(ErrorKind::Config, "contact parameter '" + key + "' must be \"reanchor\" or \"cap\", got \"" + name + "\"");
 }
 
-const char* to_string(YieldRule rule) { return rule == YieldRule::Cap ? "cap" : "reanchor"; }
+const char* to_string(YieldRule rule) { return setting_name(rule); }
 
 ContactParams params_from_config(const RunConfig& c) {
   ContactParams p;
-  if (c.population == "A")
-    p.population = PopulationModel::A;
-  else if (c.population == "B")
-    p.population = PopulationModel::B;
-  else
-    fail(ErrorKind::Config, "contact parameter 'population' must be \"A\" or \"B\", got \"" + c.population + "\"");
+  p.population = c.population;
   p.hamaker = c.interactions.hamaker;
   p.min_approach = c.interactions.min_approach;
   p.london_wavelength = c.interactions.london_wavelength;
@@ -78,7 +72,7 @@ ContactParams params_from_config(const RunConfig& c) {
   p.k_phi = c.springs.k_phi;
   p.xi_max = c.springs.xi_max;
   p.phi_max = c.springs.phi_max;
-  p.yield = parse_yield_rule(c.springs.yield);
+  p.yield = c.springs.yield;
   p.validate();
   return p;
 }

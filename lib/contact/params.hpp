@@ -11,6 +11,7 @@
 #include <limits>
 #include <string>
 
+#include "core/settings.hpp"
 #include "core/units.hpp"
 
 namespace shearagg {
@@ -19,14 +20,9 @@ struct RunConfig;
 
 namespace shearagg::contact {
 
-// Population A: central forces only. Population B: plus bond springs (docs/model.md 1, 4.3).
-enum class PopulationModel { A, B };
-
-// What a spring does when its strain exceeds the maximum (docs/model.md 4.3 [choice]).
-enum class YieldRule {
-  Reanchor,  // "reanchor" (default): the spring is re-anchored unstrained in the current configuration
-  Cap,       // "cap": the strain is held at the maximum (perfectly plastic slider)
-};
+// The settings "population" and "springs.yield", parsed with the configuration (core/settings.hpp).
+using shearagg::PopulationModel;
+using shearagg::YieldRule;
 
 // Every default is docs/model.md table 1 (the reference run).
 struct ContactParams {

@@ -28,11 +28,37 @@ std::string fnv1a_hex(const std::string& bytes) {
   return buf;
 }
 
+namespace {
+
+// Keys that were renamed: the old name is an error that names the new one, so that a
+// configuration written for the old name cannot be read with the default in its place.
+struct RenamedKey {
+  const char* section;
+  const char* old_name;
+  const char* new_name;
+  const char* why;
+};
+constexpr RenamedKey kRenamedKeys[] = {
+    {"dem", "rel_tol", "abs_tol", "it is an absolute tolerance, in units of a (rad for rotations)"},
+};
+
+void refuse_renamed_keys(const json& doc, const std::string& source) {
+  for (const RenamedKey& r : kRenamedKeys) {
+    const auto sec = doc.find(r.section);
+    if (sec != doc.end() && sec->is_object() && sec->contains(r.old_name))
+      fail(ErrorKind::Config, source + ": key '" + r.section + "." + r.old_name + "' is now '" + r.section + "." +
+                                  r.new_name + "' (" + r.why + "): rename it");
+  }
+}
+
+}  // namespace
+
 RunConfig parse_config(json doc, const std::string& source) {
   if (!doc.is_object()) fail(ErrorKind::Config, source + ": the configuration must be a JSON object");
+  refuse_renamed_keys(doc, source);
   validate_and_fill(doc, config_schema(), source);
   RunConfig c;
-  c.population = doc["population"].get<std::string>();
+  c.population = parse_setting<PopulationModel>(doc["population"].get<std::string>(), source);
   c.seed = doc["seed"].get<std::uint64_t>();
   const json& s = doc["system"];
   c.system = {s["radius"], s["volume_fraction"], s["n0"], s["shear_rate"], s["viscosity"], s["liquid_density"],
@@ -46,19 +72,22 @@ RunConfig parse_config(json doc, const std::string& source) {
   c.interactions.youngs_modulus = i["youngs_modulus"];
   c.interactions.poisson_ratio = i["poisson_ratio"];
   const json& b = doc["springs"];
-  c.springs = {b["k_t"], b["k_phi"], b["xi_max"], b["phi_max"], b["yield"]};
+  c.springs = {b["k_t"], b["k_phi"], b["xi_max"], b["phi_max"],
+               parse_setting<YieldRule>(b["yield"].get<std::string>(), source)};
   const json& h = doc["hydrodynamics"];
   c.hydro = {h["lubrication_cutoff"], h["lubrication_range"], h["far_field_refresh"], h["far_field_coupling"]};
   const json& m = doc["mc"];
   c.mc = {m["eps_monomer"], m["eps_other"], m["start_distance_factor"], m["doubling_threshold"],
-          m["orientation"], m["kernel"], m["kernel_coefficient"]};
+          parse_setting<Orientation>(m["orientation"].get<std::string>(), source),
+          parse_setting<KernelKind>(m["kernel"].get<std::string>(), source), m["kernel_coefficient"]};
   const json& d = doc["dem"];
-  c.dem = {d["model"], d["integrator"], d["dt_base"], d["n_rot"], d["rel_tol"], d["max_steps"]};
+  c.dem = {parse_setting<DemModel>(d["model"].get<std::string>(), source), d["integrator"], d["dt_base"], d["n_rot"],
+           d["abs_tol"], d["max_steps"]};
   // Cross-key checks the schema cannot express.
   if (c.hydro.lubrication_range <= c.hydro.lubrication_cutoff)
     fail(ErrorKind::Config, source + ": key 'hydrodynamics.lubrication_range': must exceed lubrication_cutoff");
-  if (c.mc.kernel != "encounter" && c.dem.model != "merge")
-    fail(ErrorKind::Config, source + ": key 'mc.kernel': the verification kernel '" + c.mc.kernel +
+  if (c.mc.kernel != KernelKind::Encounter && c.dem.model != DemModel::Merge)
+    fail(ErrorKind::Config, source + ": key 'mc.kernel': the verification kernel '" + setting_name(c.mc.kernel) +
                                 "' needs dem.model = 'merge' (it is not a physical encounter rate)");
   c.digest = fnv1a_hex(doc.dump());  // nlohmann dumps object keys sorted: canonical
   c.document = std::move(doc);

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "core/settings.hpp"
 #include "core/units.hpp"
 
 namespace shearagg {
@@ -38,7 +39,7 @@ struct SpringConfig {
   double k_phi;        // N m/rad
   double xi_max;       // m
   double phi_max;      // rad
-  std::string yield;   // "reanchor" | "cap"
+  YieldRule yield;     // "reanchor" | "cap"
 };
 
 struct HydroConfig {
@@ -53,22 +54,22 @@ struct McConfig {
   double eps_other;
   double start_distance_factor;
   double doubling_threshold;
-  std::string orientation;   // "keep" | "random"
-  std::string kernel;        // "encounter" | "constant" | "sum" | "product"
+  Orientation orientation;   // "keep" | "random"
+  KernelKind kernel;         // "encounter" | "constant" | "sum" | "product"
   double kernel_coefficient; // m^3/s
 };
 
 struct DemConfig {
-  std::string model;       // "stokesian" | "ballistic" | "merge"
+  DemModel model;          // "stokesian" | "ballistic" | "merge"
   std::string integrator;  // "implicit" | "explicit-paper"
   double dt_base;          // s
   double n_rot;
-  double rel_tol;
+  double abs_tol;         // local error tolerance, units of a (rad for rotations)
   std::int64_t max_steps;
 };
 
 struct RunConfig {
-  std::string population;  // "A" | "B"
+  PopulationModel population = PopulationModel::A;  // "A" | "B"
   std::uint64_t seed = 0;
   SystemConfig system{};
   InteractionConfig interactions{};
@@ -80,7 +81,7 @@ struct RunConfig {
   std::string digest;       // FNV-1a 64 of the canonical dump of `document`
 
   Units units() const { return Units::from_physical(system.radius, system.shear_rate, system.viscosity); }
-  bool springs_enabled() const { return population == "B"; }
+  bool springs_enabled() const { return population == PopulationModel::B; }
 };
 
 // The embedded schema (workflow/schemas/config.schema.json).

@@ -54,7 +54,7 @@ EncounterSystem place_pair(const Population& pop, const Event& ev, const RunConf
   if (ev.snapshot_digest.empty()) fail(ErrorKind::Mismatch, "event has no snapshot digest");
   Aggregate ai = find(pop, ev.id_i, ev.size_i);
   Aggregate aj = find(pop, ev.id_j, ev.size_j);
-  if (cfg.mc.orientation == "random") {
+  if (cfg.mc.orientation == Orientation::Random) {
     Rng rng(pop.seed, static_cast<std::uint64_t>(ev.event_index), StreamPurpose::Orientation);
     rotate_about_com(ai, random_rotation(rng));
     rotate_about_com(aj, random_rotation(rng));
@@ -147,7 +147,7 @@ EncounterResult make_encounter_result(const EncounterSystem& sys, const Event& e
   r.n_steps = steps;
   r.model = model;
   r.integrator = integrator;
-  r.population = cfg.population;
+  r.population = setting_name(cfg.population);
   r.snapshot_digest = ev.snapshot_digest;
   r.event_digest = ev.digest;
   r.config_digest = cfg.digest;

@@ -21,7 +21,7 @@ struct EncounterSystem {
 
 // Finds the event's pair in the snapshot (Error(Mismatch) if absent or sizes
 // differ), puts i's centre of mass at the origin and j's at the event offset,
-// applying a uniform random rotation to each when cfg.mc.orientation == "random"
+// applying a uniform random rotation to each when cfg.mc.orientation is Orientation::Random
 // (stream (seed, event, Orientation)).
 EncounterSystem place_pair(const Population& pop, const Event& ev, const RunConfig& cfg);
 

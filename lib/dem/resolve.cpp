@@ -3,7 +3,6 @@
 #include "core/error.hpp"
 #include "dem/ballistic.hpp"
 #include "dem/stokesian_dem.hpp"
-#include "mc/monte_carlo.hpp"
 
 namespace shearagg::dem {
 
@@ -32,10 +31,10 @@ void strip_wall_time(EncounterResult& res) {
 
 EncounterResult resolve_encounter(const Population& pop, const Event& ev, const RunConfig& cfg,
                                   const ResolveOptions& opt) {
-  if (ev.snapshot_digest != mc::population_digest(pop))
+  if (ev.snapshot_digest != population_digest(pop))
     fail(ErrorKind::Mismatch, "event " + std::to_string(ev.event_index) +
                                   ": snapshot_digest: the event was not drawn from this snapshot (digest " +
-                                  ev.snapshot_digest + ", the snapshot's is " + mc::population_digest(pop) + ")");
+                                  ev.snapshot_digest + ", the snapshot's is " + population_digest(pop) + ")");
   if (ev.config_digest != cfg.digest)
     fail(ErrorKind::Mismatch, "event " + std::to_string(ev.event_index) +
                                   ": config_digest: the event was drawn with another configuration (digest " +
@@ -43,18 +42,24 @@ EncounterResult resolve_encounter(const Population& pop, const Event& ev, const 
   if (opt.duration > kMaxEncounterDuration)
     fail(ErrorKind::Usage, "--duration " + std::to_string(opt.duration) + " exceeds the limit of " +
                                std::to_string(kMaxEncounterDuration) + " (1/gammadot)");
-  const std::string model = opt.model.empty() ? cfg.dem.model : opt.model;
   EncounterSystem sys = place_pair(pop, ev, cfg);
+  DemModel model = cfg.dem.model;
+  if (!opt.model.empty()) {
+    const auto m = setting_from_name<DemModel>(opt.model);
+    if (!m) fail(ErrorKind::Usage, "unknown model '" + opt.model + "'");
+    model = *m;
+  }
   EncounterResult r;
-  if (model == "ballistic") r = resolve_ballistic(std::move(sys), ev, cfg);
-  else if (model == "merge") r = resolve_merge(std::move(sys), ev, cfg);
-  else if (model == "stokesian") {
-    bool capped = false;
-    const double duration = opt.duration >= 0 ? opt.duration : capped_encounter_duration(ev, cfg.dem.n_rot, &capped);
-    r = resolve_stokesian(std::move(sys), ev, cfg, settings_for(cfg, opt), duration);
-    if (capped) r.diagnostics["duration_capped"] = true;
-  } else {
-    fail(ErrorKind::Usage, "unknown model '" + model + "'");
+  switch (model) {
+    case DemModel::Ballistic: r = resolve_ballistic(std::move(sys), ev, cfg); break;
+    case DemModel::Merge: r = resolve_merge(std::move(sys), ev, cfg); break;
+    case DemModel::Stokesian: {
+      bool capped = false;
+      const double duration = opt.duration >= 0 ? opt.duration : capped_encounter_duration(ev, cfg.dem.n_rot, &capped);
+      r = resolve_stokesian(std::move(sys), ev, cfg, settings_for(cfg, opt), duration);
+      if (capped) r.diagnostics["duration_capped"] = true;
+      break;
+    }
   }
   strip_wall_time(r);
   return r;

@@ -6,7 +6,6 @@
 #include "contact/params.hpp"
 #include "core/error.hpp"
 #include "dem/stokesian_dem.hpp"
-#include "mc/monte_carlo.hpp"
 
 namespace shearagg::dem {
 
@@ -62,7 +61,7 @@ void check_event_belongs(const Population& pop, const Event& ev, const RunConfig
   if (ev.event_index != pop.next_event)
     mismatch("event_index", "event " + std::to_string(ev.event_index) + " is not the next event " +
                                 std::to_string(pop.next_event) + " of " + snapshot_path);
-  const std::string sd = mc::population_digest(pop);
+  const std::string sd = population_digest(pop);
   if (ev.snapshot_digest != sd)
     mismatch("snapshot_digest", "not drawn from " + snapshot_path + " (" + ev.snapshot_digest + ", the snapshot is " +
                                     sd + ")");
@@ -79,7 +78,7 @@ void check_result_belongs(const Population& pop, const Event& ev, const Encounte
                                    cfg.digest + ")");
   if (res.event_digest != ev.digest)
     mismatch("@event_digest", "made from another event file (" + res.event_digest + ", the event is " + ev.digest + ")");
-  const std::string sd = mc::population_digest(pop);
+  const std::string sd = population_digest(pop);
   if (res.snapshot_digest != sd || res.snapshot_digest != ev.snapshot_digest)
     mismatch("@snapshot_digest", "made from another snapshot (" + res.snapshot_digest + ", the snapshot is " + sd + ")");
   const Units u = cfg.units();
@@ -89,8 +88,8 @@ void check_result_belongs(const Population& pop, const Event& ev, const Encounte
     mismatch("@shear_rate", num(1 / res.units.time) + " 1/s, the configuration has " + num(1 / u.time) + " 1/s");
   if (!same_scale(res.viscosity, cfg.system.viscosity))
     mismatch("@viscosity", num(res.viscosity) + " Pa s, the configuration has " + num(cfg.system.viscosity) + " Pa s");
-  if (res.population != cfg.population)
-    mismatch("@population", "'" + res.population + "', the configuration has '" + cfg.population + "'");
+  if (res.population != setting_name(cfg.population))
+    mismatch("@population", "'" + res.population + "', the configuration has '" + setting_name(cfg.population) + "'");
   if (res.event_index != ev.event_index)
     mismatch("@event_index", std::to_string(res.event_index) + ", the event is " + std::to_string(ev.event_index));
   if (res.input_i != ev.id_i || res.input_j != ev.id_j)

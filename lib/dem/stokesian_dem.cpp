@@ -29,7 +29,7 @@ DemSettings DemSettings::from_config(const RunConfig& cfg) {
   DemSettings s;
   s.integrator = cfg.dem.integrator;
   s.dt_base = cfg.dem.dt_base * cfg.system.shear_rate;  // s -> 1/gammadot
-  s.tol = cfg.dem.rel_tol;
+  s.tol = cfg.dem.abs_tol;
   s.max_steps = cfg.dem.max_steps;
   return s;
 }

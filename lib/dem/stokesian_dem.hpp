@@ -33,7 +33,7 @@ struct DemSettings {
   // yet, rigid_clusters.hpp and docs/dem.md "Rigid clusters (in development)")
   std::string integrator;               // dem.integrator
   double dt_base = 0;                   // dem.dt_base: E19 base step dt_b (internal)
-  double tol = 0;                       // dem.rel_tol: local error tolerance, units of a (rad for rotations)
+  double tol = 0;                       // dem.abs_tol: local error tolerance, units of a (rad for rotations)
   std::int64_t max_steps = 0;           // dem.max_steps
   // Fixed method constants (not configuration values; docs/dem.md "The implicit integrator").
   double gap_rtol = 0.1;                // relative tolerance on the normal gap of close pairs

@@ -21,16 +21,18 @@ Kernel Kernel::from_config(const RunConfig& cfg) {
 }
 
 double Kernel::frequency(double R_i, double R_j, int n_i, int n_j, double delta_v) const {
-  if (kind == "encounter") {
-    // E2: f_ij = (4/3) gammadot eps^3 R_ij^3 / DeltaV, gammadot = 1 internally.
-    const double e = eps(n_i, n_j);
-    const double R = R_i + R_j;
-    return (4.0 / 3.0) * e * e * e * R * R * R / delta_v;
+  switch (kind) {
+    case KernelKind::Encounter: {
+      // E2: f_ij = (4/3) gammadot eps^3 R_ij^3 / DeltaV, gammadot = 1 internally.
+      const double e = eps(n_i, n_j);
+      const double R = R_i + R_j;
+      return (4.0 / 3.0) * e * e * e * R * R * R / delta_v;
+    }
+    case KernelKind::Constant: return k0 / delta_v;
+    case KernelKind::Sum: return k0 * (n_i + n_j) / delta_v;
+    case KernelKind::Product: return k0 * n_i * n_j / delta_v;
   }
-  if (kind == "constant") return k0 / delta_v;
-  if (kind == "sum") return k0 * (n_i + n_j) / delta_v;
-  if (kind == "product") return k0 * n_i * n_j / delta_v;
-  fail(ErrorKind::Config, "mc.kernel: unknown kernel '" + kind + "'");
+  fail(ErrorKind::Internal, "mc.kernel: a kernel without a frequency");
 }
 
 PairRates::PairRates(const std::vector<Aggregate>& aggs, const Kernel& k, double delta_v)
@@ -94,69 +96,6 @@ Vec3 sample_offset(double rho, double R_ij, double start_factor, Rng& rng) {
   }
 }
 
-std::string population_digest(const Population& pop) {
-  // Every field of the state the following steps read: scales, time, counters, seed,
-  // labels, and each aggregate's id, lineage, geometry and bonds (with the springs'
-  // rods and torsion), the doublings and the history. Two snapshots with the same ids,
-  // sizes and time but another geometry have different digests.
-  std::string bytes;
-  auto put = [&](const void* p, size_t n) { bytes.append(static_cast<const char*>(p), n); };
-  auto put_d = [&](double v) { put(&v, sizeof v); };
-  auto put_i = [&](std::int64_t v) { put(&v, sizeof v); };
-  auto put_s = [&](const std::string& v) {
-    put_i(static_cast<std::int64_t>(v.size()));
-    bytes += v;
-  };
-  put_d(pop.units.length);
-  put_d(pop.units.time);
-  put_d(pop.units.force);
-  put_d(pop.viscosity);
-  put_i(pop.next_event);
-  put_d(pop.time);
-  put_d(pop.delta_v);
-  put_i(pop.n0);
-  put_i(pop.next_id);
-  put_i(static_cast<std::int64_t>(pop.seed));
-  put_s(pop.population_label);
-  put_s(pop.config_digest);
-  put_i(static_cast<std::int64_t>(pop.aggregates.size()));
-  for (const auto& a : pop.aggregates) {
-    put_i(a.id);
-    put_i(a.parent_a);
-    put_i(a.parent_b);
-    put_i(a.born_event);
-    put_i(a.clone_of);
-    put_i(a.size());
-    for (const auto& x : a.x)
-      for (int k = 0; k < 3; ++k) put_d(x[k]);
-    put_i(static_cast<std::int64_t>(a.bonds.size()));
-    for (const auto& b : a.bonds) {
-      put_i(b.p);
-      put_i(b.q);
-      put_i(b.has_springs ? 1 : 0);
-      for (int k = 0; k < 3; ++k) put_d(b.rod_p[k]);
-      for (int k = 0; k < 3; ++k) put_d(b.rod_q[k]);
-      put_d(b.torsion);
-    }
-  }
-  put_i(static_cast<std::int64_t>(pop.doubling_events.size()));
-  for (auto e : pop.doubling_events) put_i(e);
-  put_i(static_cast<std::int64_t>(pop.history.size()));
-  for (const auto& r : pop.history) {
-    put_i(r.event_index);
-    put_d(r.time);
-    put_i(r.n_aggregates);
-    put_d(r.delta_v);
-    put_d(r.mean_size);
-    put_d(r.d32);
-    put_d(r.monomer_fraction);
-    put_d(r.dimer_fraction);
-    put_s(r.outcome);
-    put_i(r.n_doublings);
-  }
-  return fnv1a_hex(bytes);
-}
-
 HistoryRow history_row(const Population& pop, std::int64_t event_index, const std::string& outcome) {
   const PopulationStats s = population_stats(pop.aggregates);
   HistoryRow r;
@@ -181,7 +120,7 @@ Population initial_population(const RunConfig& cfg) {
   // DeltaV = N0 (4/3) pi a^3 / phi, a = 1 internally.
   p.delta_v = static_cast<double>(p.n0) * (4.0 / 3.0) * M_PI / cfg.system.volume_fraction;
   p.seed = cfg.seed;
-  p.population_label = cfg.population;
+  p.population_label = setting_name(cfg.population);
   p.config_digest = cfg.digest;
   for (std::int64_t k = 0; k < p.n0; ++k) {
     Aggregate a;
@@ -219,7 +158,7 @@ Event schedule_event(const Population& pop, const RunConfig& cfg) {
   e.offset = sample_offset(e.eps * R_ij, R_ij, cfg.mc.start_distance_factor, rng);  // E7
   e.seed = pop.seed;
   e.rng = Rng::name();
-  e.kernel = kernel.kind;
+  e.kernel = setting_name(kernel.kind);
   e.config_digest = cfg.digest;
   e.snapshot_digest = population_digest(pop);
   return e;

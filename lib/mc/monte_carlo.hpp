@@ -15,7 +15,7 @@ namespace shearagg::mc {
 // Pair frequency f_ij in internal units (1/time), docs/model.md E2, or a verification
 // kernel (constant/sum/product, f_ij = K/DeltaV) when cfg.mc.kernel says so.
 struct Kernel {
-  std::string kind = "encounter";
+  KernelKind kind = KernelKind::Encounter;  // mc.kernel
   double eps_monomer = 1.0, eps_other = 0.5;  // E2 cross-section factors
   double k0 = 0.0;                            // verification coefficient (internal a^3 gammadot)
   static Kernel from_config(const RunConfig& cfg);
@@ -51,11 +51,6 @@ inline double waiting_time(double f_tot, double u) { return -std::log1p(-u) / f_
 // E7: x uniform on [-rho, rho], y with density proportional to |y|, accepted inside
 // the disc x^2 + y^2 <= rho^2; z0 = -sign(y) * start_factor * R_ij (upstream).
 Vec3 sample_offset(double rho, double R_ij, double start_factor, Rng& rng);
-
-// A digest of the whole state an event is drawn from (scales, time, counters, seed,
-// every aggregate's id, lineage, positions and bonds, doublings, history), so an event
-// or encounter cannot be applied to another snapshot by mistake.
-std::string population_digest(const Population& pop);
 
 // population-update --init: N0 monomers, DeltaV = N0 (4/3) pi a^3 / phi (section 2).
 Population initial_population(const RunConfig& cfg);

@@ -1,22 +1,10 @@
 #include "morphology/input.hpp"
 
-#include <cstring>
-#include <fstream>
-
 #include "core/error.hpp"
-#include "io/h5.hpp"
 #include "population/encounter.hpp"
 #include "population/snapshot_io.hpp"
 
 namespace shearagg::morphology {
-
-bool is_hdf5_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(ErrorKind::Input, path + ": cannot open file");
-  char sig[8] = {};
-  in.read(sig, 8);
-  return in.gcount() == 8 && std::memcmp(sig, "\x89HDF\r\n\x1a\n", 8) == 0;
-}
 
 LoadedInput load_aggregates(const std::string& path, const LoadOptions& opt) {
   InputFormat fmt = opt.format;
@@ -27,21 +15,7 @@ LoadedInput load_aggregates(const std::string& path, const LoadOptions& opt) {
     if (!is_hdf5_file(path)) {
       fmt = InputFormat::Text;
     } else {
-      // The sniff reads a string attribute: first in a forked child (h5::probe_read), since
-      // a corrupted one can crash HDF5 1.10 itself (the readers below guard their own reads).
-      auto sniff = [&] {
-        const h5::Group root = h5::open_file(path);
-        return root.has_attr("format") ? root.attr_string("format") : std::string();
-      };
-      h5::probe_read(path, [&] { (void)sniff(); });
-      const std::string f = sniff();
-      if (f == "shearagg-population")
-        fmt = InputFormat::Snapshot;
-      else if (f == "shearagg-encounter")
-        fmt = InputFormat::Encounter;
-      else
-        fail(ErrorKind::Input, path + ": HDF5 file is neither a population snapshot nor an encounter result "
-                                      "(root attribute 'format' = '" + f + "')");
+      fmt = project_file_kind(path) == ProjectFileKind::Snapshot ? InputFormat::Snapshot : InputFormat::Encounter;
     }
   }
   if (fmt != InputFormat::Text) {

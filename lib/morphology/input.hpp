@@ -8,6 +8,7 @@
 
 #include "morphology/tables.hpp"
 #include "morphology/text_import.hpp"
+#include "population/snapshot_io.hpp"
 
 namespace shearagg::morphology {
 
@@ -28,9 +29,7 @@ struct LoadedInput {
   std::vector<Aggregate> aggregates;  // coordinates in units of a
 };
 
-// True if the file starts with the HDF5 signature. Error(Input) if it cannot be opened.
-bool is_hdf5_file(const std::string& path);
-
+// is_hdf5_file and project_file_kind (the sniff of Auto) are population/snapshot_io.hpp's.
 LoadedInput load_aggregates(const std::string& path, const LoadOptions& opt);
 
 }  // namespace shearagg::morphology

@@ -120,18 +120,6 @@ void check_overlap(const Aggregate& agg, const GeometryOptions& opt, const std::
                                fmt(2.0 * (1.0 - opt.max_overlap)) + " a");
 }
 
-Vec3 centre_of_mass(const std::vector<Vec3>& x) {
-  Vec3 cm = Vec3::Zero();
-  for (const Vec3& p : x) cm += p;
-  return cm / static_cast<double>(x.size());
-}
-
-double outer_radius(const std::vector<Vec3>& x, const Vec3& cm) {
-  double rmax2 = 0.0;
-  for (const Vec3& p : x) rmax2 = std::max(rmax2, (p - cm).squaredNorm());
-  return std::sqrt(rmax2) + 1.0;  // E1
-}
-
 double mean_square_radius(const std::vector<Vec3>& x, const Vec3& cm) {
   double sum_r2 = 0.0;
   for (const Vec3& p : x) sum_r2 += (p - cm).squaredNorm();

@@ -1,4 +1,5 @@
-// Per-aggregate morphology (docs/model.md section 6): outer radius (E1), radius of gyration
+// Per-aggregate morphology (docs/model.md section 6): outer radius (E1, from
+// population/geometry.hpp), radius of gyration
 // (E21, point masses; plus the variant with the sphere self-term), coordination, trimer
 // angles (E22) and the inertia-equivalent ellipsoid (E23-E26). All lengths in units of
 // the primary radius a (internal length unit, core/units.hpp). docs/morphology.md.
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "population/aggregate.hpp"
+#include "population/geometry.hpp"
 
 namespace shearagg::morphology {
 
@@ -68,8 +70,8 @@ std::vector<std::pair<int, int>> checked_bond_pairs(const Aggregate& agg, const 
 // Error(Input) if two centres are closer than 2a(1 - max_overlap).
 void check_overlap(const Aggregate& agg, const GeometryOptions& opt, const std::string& context);
 
-Vec3 centre_of_mass(const std::vector<Vec3>& x);             // equal masses; x non-empty
-double outer_radius(const std::vector<Vec3>& x, const Vec3& cm);  // E1: max |x_k - x_cm| + a
+// The centre of mass and the outer radius (E1) are population/geometry.hpp's
+// (shearagg::centre_of_mass, shearagg::outer_radius), shared with the Monte Carlo.
 double mean_square_radius(const std::vector<Vec3>& x, const Vec3& cm);  // (1/P) sum |x_k - x_cm|^2
 double radius_of_gyration(double mean_square);                // E21: point masses
 double radius_of_gyration_sphere(double mean_square);         // sqrt(Rg^2 + (3/5) a^2)

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "core/error.hpp"
+#include "population/geometry.hpp"
 
 namespace shearagg::morphology {
 
@@ -34,21 +35,23 @@ SnapshotStatistics compute_statistics(const std::vector<AggregateMorphology>& m,
   if (m.empty()) fail(ErrorKind::Input, "no aggregates to summarise");
   SnapshotStatistics st;
   st.options = opt;
-  st.n_aggregates = static_cast<std::int64_t>(m.size());
-  double sum_r2 = 0.0, sum_r3 = 0.0;
-  std::int64_t n1 = 0, n2 = 0;
+  // <P>, the monomer and dimer fractions and E27: population/geometry.hpp, as the history has them.
+  std::vector<SizeAndRadius> sizes;
+  sizes.reserve(m.size());
+  for (const auto& a : m) sizes.push_back({a.size, a.outer_radius});
+  const PopulationStats ps = population_stats(sizes);
+  st.n_aggregates = ps.n_aggregates;
+  st.n_particles = ps.n_particles;
+  st.max_size = ps.largest;
+  st.mean_size = ps.mean_size;
+  st.monomer_fraction = ps.monomer_fraction;
+  st.dimer_fraction = ps.dimer_fraction;
+  st.d32 = ps.d32;
   struct Cls {
     Acc nc, th, ar, rg;
   };
   std::map<int, Cls> cls;
   for (const auto& a : m) {
-    st.n_particles += a.size;
-    st.max_size = std::max(st.max_size, a.size);
-    n1 += a.size == 1;
-    n2 += a.size == 2;
-    const double R = a.outer_radius;
-    sum_r2 += R * R;
-    sum_r3 += R * R * R;
     Cls& c = cls[a.size];
     c.nc.add(a.mean_coordination);
     if (a.n_chains > 0) c.th.add(a.mean_theta_deg);
@@ -56,10 +59,6 @@ SnapshotStatistics compute_statistics(const std::vector<AggregateMorphology>& m,
     c.rg.add(a.rg);
     if (a.size >= opt.ar_min_size) st.ar_values.push_back(a.aspect_ratio);
   }
-  st.mean_size = static_cast<double>(st.n_particles) / st.n_aggregates;
-  st.monomer_fraction = static_cast<double>(n1) / st.n_aggregates;
-  st.dimer_fraction = static_cast<double>(n2) / st.n_aggregates;
-  st.d32 = 2.0 * sum_r3 / sum_r2;  // E27
   std::sort(st.ar_values.begin(), st.ar_values.end());
   for (double ar : st.ar_values) {
     // AR >= 1 up to rounding (AR = 2 a1/(a2+a3), a1 largest); clamp the bin index at 0.

@@ -1,5 +1,6 @@
 // Population (snapshot) statistics, docs/model.md section 6: <P>, monomer and dimer number
-// fractions, Sauter diameter d32 (E27), and the distributions of docs/model.md section 7
+// fractions, Sauter diameter d32 (E27; computed by population/geometry.hpp's
+// population_stats, as for the history table), and the distributions of docs/model.md section 7
 // (AR for P >= 5, <n_c> and <theta> against P). Lengths in units of a.
 #pragma once
 #include <cstdint>

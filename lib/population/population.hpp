@@ -47,4 +47,10 @@ struct Population {
   }
 };
 
+// A digest of the whole state an event is drawn from (scales, time, counters, seed,
+// every aggregate's id, lineage, positions and bonds, doublings, history), so an event
+// or encounter cannot be applied to another snapshot by mistake (mc-schedule puts it
+// into the event, dem-encounter and population-update check it).
+std::string population_digest(const Population& pop);
+
 }  // namespace shearagg

@@ -4,6 +4,8 @@
 #include "population/snapshot_io.hpp"
 
 #include <cmath>
+#include <cstring>
+#include <fstream>
 #include <set>
 
 #include "core/atomic_file.hpp"
@@ -495,6 +497,27 @@ EncounterResult read_encounter_unguarded(const std::string& path) {
 EncounterResult read_encounter(const std::string& path) {
   h5::probe_read(path, [&] { (void)read_encounter_unguarded(path); });
   return read_encounter_unguarded(path);
+}
+
+bool is_hdf5_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(ErrorKind::Input, path + ": cannot open file");
+  char sig[8] = {};
+  in.read(sig, 8);
+  return in.gcount() == 8 && std::memcmp(sig, "\x89HDF\r\n\x1a\n", 8) == 0;
+}
+
+ProjectFileKind project_file_kind(const std::string& path) {
+  auto sniff = [&] {
+    const h5::Group root = h5::open_file(path);
+    return root.has_attr("format") ? root.attr_string("format") : std::string();
+  };
+  h5::probe_read(path, [&] { (void)sniff(); });
+  const std::string f = sniff();
+  if (f == "shearagg-population") return ProjectFileKind::Snapshot;
+  if (f == "shearagg-encounter") return ProjectFileKind::Encounter;
+  fail(ErrorKind::Input, path + ": HDF5 file is neither a population snapshot nor an encounter result "
+                                "(root attribute 'format' = '" + f + "')");
 }
 
 }  // namespace shearagg

@@ -3,6 +3,10 @@
 
 #include "core/config.hpp"
 #include "core/error.hpp"
+#include "core/settings.hpp"
+
+#include <type_traits>
+#include <vector>
 
 using namespace shearagg;
 using nlohmann::json;
@@ -46,9 +50,12 @@ TEST(Config, DefaultsAreTheReferenceRunOfModelTable1) {
   EXPECT_DOUBLE_EQ(c.mc.eps_monomer, 1.0);
   EXPECT_DOUBLE_EQ(c.mc.eps_other, 0.5);
   EXPECT_FALSE(c.interactions.vdw_cutoff.has_value());
-  EXPECT_EQ(c.population, "A");
-  EXPECT_EQ(c.mc.orientation, "keep");
-  EXPECT_EQ(c.springs.yield, "reanchor");
+  EXPECT_EQ(c.population, PopulationModel::A);
+  EXPECT_EQ(c.mc.orientation, Orientation::Keep);
+  EXPECT_EQ(c.springs.yield, YieldRule::Reanchor);
+  EXPECT_EQ(c.mc.kernel, KernelKind::Encounter);
+  EXPECT_EQ(c.dem.model, DemModel::Stokesian);
+  EXPECT_DOUBLE_EQ(c.dem.abs_tol, 1e-5);
   // Internal units (docs/model.md section 1): force 6 pi mu a^2 gammadot = 4.712e-14 N.
   EXPECT_NEAR(c.units().force, 6 * M_PI * 1e-3 * 25e-14 * 10, 1e-27);
 }
@@ -110,4 +117,87 @@ TEST(Config, VerificationKernelsNeedTheMergeStandIn) {
   EXPECT_NE(config_error(d).find("mc.kernel"), std::string::npos);
   d["dem"] = {{"model", "merge"}};
   EXPECT_NO_THROW(parse_config(d, "x"));
+}
+
+namespace {
+// The names of setting E, in order, as the C++ table has them and as the schema's "enum" has them.
+template <class E>
+std::pair<std::vector<std::string>, std::vector<std::string>> names_in_code_and_schema() {
+  std::vector<std::string> code, schema;
+  for (const auto& [v, name] : SettingNames<E>::names) code.push_back(name);
+  const std::string key = SettingNames<E>::key;
+  const json* node = &config_schema();
+  for (std::size_t start = 0;;) {  // walk "a.b" through the nested "properties"
+    const std::size_t dot = key.find('.', start);
+    node = &node->at("properties").at(key.substr(start, dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  for (const auto& e : node->at("enum")) schema.push_back(e.get<std::string>());
+  return {code, schema};
+}
+
+template <class E>
+void expect_every_name_parses_to_its_value(const std::string& section, const std::string& name_in_section) {
+  for (const auto& [value, name] : SettingNames<E>::names) {
+    json d = minimal();
+    if (section.empty())
+      d[name_in_section] = name;
+    else
+      d[section] = {{name_in_section, name}};
+    if constexpr (std::is_same_v<E, KernelKind>)
+      if (value != KernelKind::Encounter) d["dem"] = {{"model", "merge"}};  // the verification kernels need it
+    RunConfig c = parse_config(d, "test.json");
+    E got{};
+    if constexpr (std::is_same_v<E, PopulationModel>) got = c.population;
+    if constexpr (std::is_same_v<E, DemModel>) got = c.dem.model;
+    if constexpr (std::is_same_v<E, KernelKind>) got = c.mc.kernel;
+    if constexpr (std::is_same_v<E, Orientation>) got = c.mc.orientation;
+    if constexpr (std::is_same_v<E, YieldRule>) got = c.springs.yield;
+    EXPECT_EQ(got, value) << name;
+    EXPECT_STREQ(setting_name(got), name);
+  }
+}
+}  // namespace
+
+TEST(Config, EnumeratedSettingsHaveTheNamesOfTheSchema) {
+  // One table of names per setting (core/settings.hpp); the schema must list the same,
+  // in the same order, or a value would validate and then have no meaning (or the reverse).
+  const auto check = [](const auto& names) { EXPECT_EQ(names.first, names.second); };
+  check(names_in_code_and_schema<PopulationModel>());
+  check(names_in_code_and_schema<DemModel>());
+  check(names_in_code_and_schema<KernelKind>());
+  check(names_in_code_and_schema<Orientation>());
+  check(names_in_code_and_schema<YieldRule>());
+}
+
+TEST(Config, EnumeratedSettingsAreParsedIntoTheirValues) {
+  expect_every_name_parses_to_its_value<PopulationModel>("", "population");
+  expect_every_name_parses_to_its_value<DemModel>("dem", "model");
+  expect_every_name_parses_to_its_value<KernelKind>("mc", "kernel");
+  expect_every_name_parses_to_its_value<Orientation>("mc", "orientation");
+  expect_every_name_parses_to_its_value<YieldRule>("springs", "yield");
+}
+
+TEST(Config, AnUnknownSettingNameIsAnErrorNamingTheKeyAndTheAllowedNames) {
+  // The parse itself (the schema's enum catches a bad name first in parse_config).
+  try {
+    parse_setting<DemModel>("quantum", "run.json");
+    FAIL() << "expected a configuration error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Config);
+    EXPECT_STREQ(e.what(), "run.json: key 'dem.model': must be \"stokesian\", \"ballistic\" or \"merge\", got \"quantum\"");
+  }
+  EXPECT_FALSE(setting_from_name<YieldRule>("Cap").has_value());  // names are case-sensitive
+}
+
+TEST(Config, TheOldKeyDemRelTolIsAnErrorThatNamesDemAbsTol) {
+  json d = minimal();
+  d["dem"] = {{"rel_tol", 1e-4}};
+  const std::string m = config_error(d);
+  EXPECT_NE(m.find("test.json"), std::string::npos) << m;
+  EXPECT_NE(m.find("'dem.rel_tol'"), std::string::npos) << m;
+  EXPECT_NE(m.find("'dem.abs_tol'"), std::string::npos) << m;
+  d["dem"] = {{"abs_tol", 1e-4}};
+  EXPECT_DOUBLE_EQ(parse_config(d, "test.json").dem.abs_tol, 1e-4);
 }

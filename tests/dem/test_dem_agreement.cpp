@@ -119,7 +119,7 @@ TEST(DemAgreement, DefaultIntegratorConvergesWithTheTolerance) {
     prev = d;
     // At the default tolerance: 9.4e-4 a measured; 5e-3 a allows for platform round-off
     // in the step-size sequence (the deviation is the phase of the tumble).
-    if (tol == cfg.dem.rel_tol) {
+    if (tol == cfg.dem.abs_tol) {
       EXPECT_LT(d, 5e-3);
     }
   }

@@ -217,7 +217,7 @@ TEST_F(Reliability, EventFromASnapshotWithOtherGeometryIsRefused) {
   ASSERT_NE(big, nullptr);
   big->x[0] += Vec3(0, 0, 1e-3);
   write_population(p("s2.h5"), pop);
-  EXPECT_NE(mc::population_digest(pop), mc::population_digest(read_population(p("s.h5"))));
+  EXPECT_NE(population_digest(pop), population_digest(read_population(p("s.h5"))));
   ASSERT_EQ(run_tool("mc-schedule", "--config run.json --snapshot s2.h5 --out e2.json", dir).code, 0);
   expect_failure("dem-encounter", "--config run.json --snapshot s.h5 --event e2.json --out x.h5", 6,
                  {"e2.json", "snapshot_digest"}, "x.h5");

@@ -1,2 +1,2 @@
 shearagg_add_tool(mc-schedule SOURCES mc-schedule.cpp DEPS shearagg_mc)
-shearagg_add_tool(population-update SOURCES population-update.cpp DEPS shearagg_dem)
+shearagg_add_tool(population-update SOURCES population-update.cpp DEPS shearagg_dem shearagg_mc)

@@ -6,23 +6,9 @@
 #include "core/config.hpp"
 #include "dem/result_check.hpp"
 #include "mc/monte_carlo.hpp"
+#include "population/history_csv.hpp"
 #include "population/snapshot_io.hpp"
 #include "tool_main.hpp"
-
-namespace {
-
-std::string history_csv(const shearagg::Population& p) {
-  std::ostringstream s;
-  s.precision(17);
-  s << "event_index,time_s,n_aggregates,delta_v_m3,mean_size,d32_m,monomer_fraction,dimer_fraction,n_doublings,outcome\n";
-  for (const auto& r : p.history)
-    s << r.event_index << ',' << r.time * p.units.time << ',' << r.n_aggregates << ','
-      << r.delta_v * p.units.volume() << ',' << r.mean_size << ',' << r.d32 * p.units.length << ','
-      << r.monomer_fraction << ',' << r.dimer_fraction << ',' << r.n_doublings << ',' << r.outcome << '\n';
-  return s.str();
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   using namespace shearagg;
