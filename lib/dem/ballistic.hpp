@@ -1,4 +1,4 @@
-// Baseline resolvers without hydrodynamics or colloidal forces (issue 2):
+// Baseline resolvers without hydrodynamics or colloidal forces:
 //  - ballistic: aggregate j translates along its undisturbed streamline (straight
 //    line in z at fixed x, y; u = gammadot y e_z) and sticks rigidly at the first
 //    contact with i (Smoluchowski's own assumption); no contact: a miss.

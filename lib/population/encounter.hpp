@@ -60,9 +60,11 @@ struct EncounterResult {
 EncounterResult read_encounter(const std::string& path);
 void write_encounter(const std::string& path, const EncounterResult& r);
 
-// Outcome from the members of the returned aggregates (docs/model.md section 5).
-// `members_i`, `members_j`: sizes of the inputs; the returned aggregates must list
-// particles with their origin (0 = from i, 1 = from j) in `origin`.
+// The outcome of an encounter (docs/model.md section 5) from the returned aggregates:
+// origin_per_aggregate[k] lists, for each particle of aggregate k, where it came from
+// (0 = input i, 1 = input j); n_i, n_j are the sizes of the inputs. One aggregate:
+// "aggregation"; two that are exactly the inputs: "miss"; two others: "exchange";
+// more than two: "split".
 std::string classify_outcome(const std::vector<std::vector<int>>& origin_per_aggregate, int n_i, int n_j);
 
 }  // namespace shearagg

@@ -1,13 +1,19 @@
 // Physics checks of the Stokesian DEM (docs/model.md section 5), each against an
 // independent value: the undisturbed flow, the JKR equilibrium gap of docs/model.md 4.2,
 // the rigid-doublet motion from the rigid-body solver of lib/hydro, exact symmetry
-// between populations A and B for monomers, and conservation.
+// between populations A and B for monomers, and conservation. Every check of the
+// dynamics runs once per flexible integrator (kIntegrators below: one body, several
+// integrators, as OpenMM runs one test body on every platform).
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
 #include <cmath>
 #include <filesystem>
+#include <cctype>
+#include <limits>
+#include <ostream>
+#include <string>
 
 #include "core/error.hpp"
 #include "dem/stokesian_dem.hpp"
@@ -18,16 +24,62 @@ using namespace shearagg;
 using namespace shearagg::testing;
 
 namespace {
-dem::DemSettings settings(const RunConfig& cfg) { return dem::DemSettings::from_config(cfg); }
 // h(F = 0) of docs/model.md 4.2 for the default parameters: -0.31690 nm, a = 500 nm.
 constexpr double kJkrZeroLoadGap = -0.31690e-9 / 500e-9;
+
+// The flexible integrators (dem.integrator) and the longest simulated time (1/gammadot)
+// one test may ask of each. Adding an integrator is one line here.
+struct Integrator {
+  const char* name;
+  double affordable_time;
+};
+const Integrator kIntegrators[] = {
+    {"implicit", std::numeric_limits<double>::infinity()},
+    // E19 never steps beyond dt_b = 1e-7 s = 1e-6/gammadot, so ~1e6 steps per unit of time
+    // (FarApartMonomersFollowTheUndisturbedFlow, 2/gammadot: 2e6 steps, 10.5 s on the
+    // loaded 2-core machine, 2026-12-17): the cases over 2/gammadot (tumbling doublets,
+    // whole encounters, the capture bisection) would take minutes each and are left to
+    // the implicit one.
+    {"explicit-paper", 2.0},
+};
+// ctest names the parameter by this (not by the bytes of the struct).
+void PrintTo(const Integrator& i, std::ostream* os) { *os << i.name; }
+
+class DemPhysics : public ::testing::TestWithParam<Integrator> {
+ protected:
+  // The default configuration of population `pop` with this test's integrator.
+  static RunConfig config(const char* pop) {
+    return dem_config(pop, {{"dem", {{"integrator", GetParam().name}}}});
+  }
+  static dem::DemSettings settings(const RunConfig& cfg) { return dem::DemSettings::from_config(cfg); }
+  // False (and the test is reported as skipped, with the reason) when the test simulates
+  // more time than this integrator can afford in a unit test.
+  static bool affordable(double simulated_time) { return simulated_time <= GetParam().affordable_time; }
+};
+
+std::string integrator_test_name(const ::testing::TestParamInfo<Integrator>& info) {
+  std::string n = info.param.name;
+  for (char& c : n)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';  // gtest names: [A-Za-z0-9_]
+  return n;
+}
+
+#define SKIP_UNLESS_AFFORDABLE(simulated_time)                                                        \
+  do {                                                                                                \
+    if (!affordable(simulated_time))                                                                  \
+      GTEST_SKIP() << GetParam().name << " cannot afford " << (simulated_time) << "/gammadot here (" \
+                   << GetParam().affordable_time << " at most, kIntegrators)";                        \
+  } while (0)
 }  // namespace
 
-TEST(DemPhysics, FarApartMonomersFollowTheUndisturbedFlow) {
+INSTANTIATE_TEST_SUITE_P(EveryFlexibleIntegrator, DemPhysics, ::testing::ValuesIn(kIntegrators), integrator_test_name);
+
+TEST_P(DemPhysics, FarApartMonomersFollowTheUndisturbedFlow) {
+  SKIP_UNLESS_AFFORDABLE(2.0);
   // Two force-free spheres 30 a apart. The disturbance of a force-free sphere in shear
   // is its stresslet field, |u'| <= (5/2)(a/r)^2 gammadot a ~ 2.8e-3 at r = 30 a; over
   // t = 2 that bounds the deviation from u = y e_z by 5.6e-3 a.
-  const RunConfig cfg = dem_config("A");
+  const RunConfig cfg = config("A");
   auto sys = make_system({Vec3(0, 1, 0)}, {Vec3(30, -1, 0)}, false);
   const double t = 2.0;
   dem::simulate(sys, t, cfg, settings(cfg));
@@ -38,9 +90,10 @@ TEST(DemPhysics, FarApartMonomersFollowTheUndisturbedFlow) {
   EXPECT_TRUE(sys.bonds.empty());
 }
 
-TEST(DemPhysics, ContactRelaxesToTheJkrGapAndStaysThereUnderShear) {
+TEST_P(DemPhysics, ContactRelaxesToTheJkrGapAndStaysThereUnderShear) {
+  SKIP_UNLESS_AFFORDABLE(2 * 4 * 2.5);  // two populations, four runs of 2.5
   for (const char* pop : {"A", "B"}) {
-    const RunConfig cfg = dem_config(pop);
+    const RunConfig cfg = config(pop);
     // Touching at gap 0, bonded, axis along the flow: the doublet tumbles.
     auto sys = make_system({Vec3(0, 0, -1)}, {Vec3(0, 0, 1)}, cfg.springs_enabled());
     sys.bonds = {dem::new_bond(sys.x, 0, 1, cfg.springs_enabled())};
@@ -55,13 +108,14 @@ TEST(DemPhysics, ContactRelaxesToTheJkrGapAndStaysThereUnderShear) {
   }
 }
 
-TEST(DemPhysics, ANewContactRelaxesToTheJkrGapWithoutOvershoot) {
+TEST_P(DemPhysics, ANewContactRelaxesToTheJkrGapWithoutOvershoot) {
+  SKIP_UNLESS_AFFORDABLE(2 * 0.05);
   // A contact formed at gap 0 relaxes (overdamped, no inertia) monotonically to the JKR
   // zero-load gap: its gap must never pass below it. Allowance 1% of the gap (3 pm), as
   // above: the load of the flow shifts h(F) by < 1e-5 relative. (The tangent-stiffness
   // Newton jump of the implicit step went to -0.55 nm before coming back.)
   for (const char* pop : {"A", "B"}) {
-    const RunConfig cfg = dem_config(pop);
+    const RunConfig cfg = config(pop);
     auto sys = make_system({Vec3(0, 0, -1)}, {Vec3(0, 0, 1)}, cfg.springs_enabled());
     sys.bonds = {dem::new_bond(sys.x, 0, 1, cfg.springs_enabled())};
     const dem::DemReport rep = dem::simulate(sys, 0.05, cfg, settings(cfg));
@@ -70,11 +124,12 @@ TEST(DemPhysics, ANewContactRelaxesToTheJkrGapWithoutOvershoot) {
   }
 }
 
-TEST(DemPhysics, BondedDimerOfPopulationBTumblesLikeTheRigidDoublet) {
+TEST_P(DemPhysics, BondedDimerOfPopulationBTumblesLikeTheRigidDoublet) {
+  SKIP_UNLESS_AFFORDABLE(8.0);
   // Reference: the rigid-body motion of the same doublet from lib/hydro's rigid-group
   // solver (6 unknowns for the pair), integrated with RK4 at dt = 0.01 (its own error
   // ~1e-8). Both start with the axis along the flow (z) in the shear plane (y-z).
-  const RunConfig cfg = dem_config("B");
+  const RunConfig cfg = config("B");
   const double T = 8.0;  // about half a Jeffery period of a touching doublet
   hydro::StokesianSystem hs;
   auto axis_rate = [&](const Vec3& d) {
@@ -111,12 +166,13 @@ TEST(DemPhysics, BondedDimerOfPopulationBTumblesLikeTheRigidDoublet) {
   EXPECT_NEAR(e.x(), 0.0, 1e-6);  // stays in the shear plane by symmetry
 }
 
-TEST(DemPhysics, MonomerCaptureSmallOffsetsCapturedLargeMissedSameForAAndB) {
+TEST_P(DemPhysics, MonomerCaptureSmallOffsetsCapturedLargeMissedSameForAAndB) {
+  SKIP_UNLESS_AFFORDABLE(22 * 4 * M_PI * 0.5);  // 22 encounters, each longer than its 0.5 rotations
   // j released 6 a upstream at (x0, y0). For monomers the springs of population B only
   // act after contact, and no contact breaks, so A and B must give the same outcomes:
   // an exact check. The critical offset along x at y0 = 1 is reported.
   auto captured = [](const char* pop, double x0, double y0) {
-    const RunConfig cfg = dem_config(pop);
+    const RunConfig cfg = config(pop);
     auto sys = monomer_pair(x0, y0, 6.0, cfg.springs_enabled());
     dem::simulate(sys, pair_duration(y0, 6.0, 0.5), cfg, dem::DemSettings::from_config(cfg));
     return !sys.bonds.empty();
@@ -143,8 +199,9 @@ TEST(DemPhysics, MonomerCaptureSmallOffsetsCapturedLargeMissedSameForAAndB) {
   std::printf("critical offset x0 at y0 = a: A %.3f a, B %.3f a\n", crit[0], crit[1]);
 }
 
-TEST(DemPhysics, EncountersConservePrimaryParticlesAndClassifyOutcomes) {
-  const RunConfig cfg = dem_config("B");
+TEST_P(DemPhysics, EncountersConservePrimaryParticlesAndClassifyOutcomes) {
+  SKIP_UNLESS_AFFORDABLE(pair_duration(0.8, 7, 0.25) + 2.0);
+  const RunConfig cfg = config("B");
   // Monomer onto a dimer: aggregation, 3 particles, one aggregate.
   auto sys = make_system({Vec3(0, 0, -1), Vec3(0, 0, 1)}, {Vec3(0.3, 0.8, -7)}, true);
   dem::simulate(sys, pair_duration(0.8, 7, 0.25), cfg, dem::DemSettings::from_config(cfg));
@@ -199,8 +256,8 @@ TEST(DemPhysics, OutcomeClassificationOnConstructedGraphs) {
   EXPECT_EQ(total, 5);
 }
 
-TEST(DemPhysics, NumericalFailuresStopWithADiagnostic) {
-  const RunConfig cfg = dem_config("A");
+TEST_P(DemPhysics, NumericalFailuresStopWithADiagnostic) {
+  const RunConfig cfg = config("A");
   const std::string dump = (std::filesystem::temp_directory_path() / "shearagg-dem-failure.json").string();
   std::filesystem::remove(dump);
   // Overlapping particles that are not in contact: the vdW force is singular there.

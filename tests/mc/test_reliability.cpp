@@ -1,4 +1,4 @@
-// Issue 12, one test per defect class: files that do not belong together are refused
+// Reliability, one test per defect class: files that do not belong together are refused
 // (exit 6), the snapshot digest covers geometry, failed writes leave nothing and exit
 // 7, corrupted files are refused (exit 3) and never crash a tool, bad numbers and
 // bounds get a named error, stokes-probe names file and key, root scale attributes
