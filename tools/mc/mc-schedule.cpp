@@ -3,7 +3,7 @@
 #include "core/atomic_file.hpp"
 #include "core/config.hpp"
 #include "mc/monte_carlo.hpp"
-#include "population/handmade.hpp"
+#include "handmade/handmade.hpp"
 #include "population/snapshot_io.hpp"
 #include "tool_main.hpp"
 

@@ -1,4 +1,4 @@
-#include "population/handmade.hpp"
+#include "handmade/handmade.hpp"
 
 #include <cmath>
 #include <cstdio>
