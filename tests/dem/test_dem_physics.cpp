@@ -41,6 +41,9 @@ const Integrator kIntegrators[] = {
     // whole encounters, the capture bisection) would take minutes each and are left to
     // the implicit one.
     {"explicit-paper", 2.0},
+    // In development (DemSettings only, docs/dem.md "Third-order W-method"): the same
+    // checks hold for it.
+    {"implicit-ros34pw2", std::numeric_limits<double>::infinity()},
 };
 // ctest names the parameter by this (not by the bytes of the struct).
 void PrintTo(const Integrator& i, std::ostream* os) { *os << i.name; }

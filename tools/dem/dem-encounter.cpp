@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
     require_distinct_paths({config, snapshot, event}, outputs);
     const RunConfig cfg = load_config(config);
     // An option the chosen mode does not use is an error, not silently ignored.
-    const std::string model = single ? "stokesian" : opt.model.empty() ? cfg.dem.model : opt.model;
+    const std::string model = single ? "stokesian" : opt.model.empty() ? setting_name(cfg.dem.model) : opt.model;
     if (single && (app.count("--model") || !event.empty()))
       fail(ErrorKind::Usage,
            "--single simulates one aggregate with the stokesian model: it takes no --model or --event");
