@@ -320,7 +320,125 @@ def check_run(c, d, cfg):
         w = r["wall_time_s"]
         check(all(x > 0 for x in w["per_realization"]), f"{pop}: wall time not positive")
         check(w["segments_per_realization"] == [len(bounds) - 1] * nreal, f"{pop}: segments per realization")
+    check_sample_sizes(run, cfg, s, html)
+    check_movies(run, cfg, html)
     print(f"  checked {run}: {len(files)} declared files, {len(bounds) - 1} segments x {len(pops) * nreal} chains")
+
+
+SHAPE = ("P", "n_bonds", "Rg_a", "a1_a", "a2_a", "a3_a")
+
+
+def distinct_rows(tables, min_size):
+    """(rows, distinct aggregates, realizations) of the morphology tables' rows with P >= min_size,
+    counted here independently of summary.py: a distinct aggregate is a realization's row whose
+    printed P and shape (the table's shortest round-trip decimals) no other row of that
+    realization has (an unchanged aggregate in two snapshots, a doubling clone)."""
+    rows, keys = 0, set()
+    for t in tables:
+        with open(t) as f:
+            for r in csv.DictReader(f):
+                if int(r["P"]) >= min_size:
+                    rows += 1
+                    keys.add((r["realization"],) + tuple(r[c] for c in SHAPE))
+    return rows, len(keys), len({k[0] for k in keys})
+
+
+def check_sample_sizes(run, cfg, s, html):
+    """summary.json (format 3) gives n next to every headline figure and flags those below the
+    stated minimum; report.html shows them."""
+    an = cfg.get("analysis", {})
+    min_s, min_r = an.get("min_samples", 30), an.get("min_realizations", 3)
+    check(s["format_version"] == 3, f"summary format_version {s['format_version']}")
+    check(s["samples"]["min_distinct_aggregates"] == min_s and s["samples"]["min_realizations"] == min_r,
+          f"summary samples: {s['samples']}")
+    bounds, samples = expected_bounds(cfg)
+    ev = cfg["events"]
+    ar_ev = an.get("ar_event", 600)
+    ar_ev = ev if ar_ev is None or ar_ev > ev else ar_ev
+    fe = an.get("fractal_every", 100)
+    fr_events = list(range(fe, ev + 1, fe)) or [ev]
+    flagged, n_few_cells, n_cells = [], 0, 0
+    for pop, r in s["variants"].items():
+        morph = lambda n: [os.path.join(run, pop, f"r{k}", "morphology", f"e{n:07d}.csv")  # noqa: E731
+                           for k in range(cfg["realizations"])]
+        nreal = cfg["realizations"]
+        final_rows = sum(r["final_n_aggregates"])
+        _, final_distinct, _ = distinct_rows(morph(ev), 1)
+        for key in ("final_gammadot_t", "final_time_s", "final_mean_size", "final_d32_m", "final_d32_a",
+                    "final_monomer_plus_dimer_fraction"):
+            x = r[key]
+            check(x["n"] == {"rows": final_rows, "distinct_aggregates": final_distinct, "realizations": nreal},
+                  f"summary {pop}.{key}.n = {x['n']}, expected {final_rows} rows, {final_distinct} distinct, {nreal}")
+            check(x["below_minimum"] == (nreal < min_r), f"summary {pop}.{key}: below_minimum {x['below_minimum']}")
+        fr = r["fractal"]
+        rows, dist, g = distinct_rows([t for n in fr_events for t in morph(n)], an.get("fractal_min_size", 8))
+        check(fr["n"] == {"rows": rows, "distinct_aggregates": dist, "realizations": g},
+              f"summary {pop}.fractal.n = {fr['n']}, expected ({rows}, {dist}, {g})")
+        check(fr["n_aggregates"] == rows, f"{pop}: fit-fractal's n_aggregates {fr['n_aggregates']} != {rows} rows")
+        check(fr["below_minimum"] == (dist < min_s), f"{pop}.fractal.below_minimum")
+        ar = r["aspect_ratio"]
+        rows, dist, g = distinct_rows(morph(ar_ev), an.get("ar_min_size", 5))
+        check(ar["n"] == {"rows": rows, "distinct_aggregates": dist, "realizations": g} and ar["count"] == rows,
+              f"summary {pop}.aspect_ratio.n = {ar['n']}, expected ({rows}, {dist}, {g})")
+        check(ar["below_minimum"] == (dist < min_s), f"{pop}.aspect_ratio.below_minimum")
+        for b in r["largest_size_bins"]:
+            check(b["n"]["rows"] == b["count"] and 1 <= b["n"]["distinct_aggregates"] <= b["count"],
+                  f"{pop} size bin {b['P_min']}: n = {b['n']}, count {b['count']}")
+            check(b["below_minimum"] == (b["n"]["distinct_aggregates"] < min_s), f"{pop} size bin below_minimum")
+        flagged += [f"{pop}.{k}" for k, v in r.items() if isinstance(v, dict) and v.get("below_minimum")]
+        flagged += [f"{pop}.largest_size_bins[{i}]" for i, b in enumerate(r["largest_size_bins"]) if b["below_minimum"]]
+        # The report's headline row: gammadot t, <P>, d32/a, mono+dimer over realizations, d_f and k_f,
+        # every size bin, the AR: each with its n, each flag shown.
+        cells = [r[k] for k in ("final_gammadot_t", "final_mean_size", "final_d32_a",
+                                "final_monomer_plus_dimer_fraction")] + [fr, fr] + r["largest_size_bins"] + [ar]
+        n_cells += len(cells)
+        n_few_cells += sum(1 for x in cells if x["below_minimum"])
+    check(sorted(s["samples"]["flagged"]) == sorted(flagged), f"summary samples.flagged {s['samples']['flagged']}")
+    shown, flags = html.count('<span class="n">n = '), html.count('<span class="few" title=')
+    check(shown == n_cells, f"report.html: {shown} sample sizes shown, {n_cells} headline figures")
+    check(flags == n_few_cells, f"report.html flags {flags} figures, summary {n_few_cells}")
+    print(f"  sample sizes: {n_cells} headline figures with n, {n_few_cells} flagged below the minimum "
+          f"({min_s} distinct aggregates, {min_r} realizations)")
+
+
+def check_movies(run, cfg, html):
+    """With the Stokesian DEM and movies on: per variant the trajectory pair, the movie and its
+    still exist and are what they claim, the manifest names a candidate event that was
+    re-run, and report.html embeds the movie and links every file."""
+    mov = cfg.get("movies", {})
+    stokes = cfg["model"].get("dem", {}).get("model", "stokesian") == "stokesian"
+    if not (mov.get("enabled", True) and stokes):
+        check(not os.path.exists(os.path.join(run, "movies")), "movies made although off or not Stokesian")
+        check("No movies in this run" in html, "report.html does not say why it has no movies")
+        return
+    fmt = mov.get("format", "mp4") if shutil.which("ffmpeg") else "gif"
+    magic = {"mp4": (4, b"ftyp"), "gif": (0, b"GIF8")}[fmt]
+    for v in variant_names(cfg):
+        d = os.path.join(run, "movies")
+        m = json.load(open(os.path.join(d, f"{v}.json")))
+        check(m["variant"] == v and m["movie"] == f"{v}.{fmt}" and m["still"] == f"{v}.png", f"movie manifest {m}")
+        check(m["reproduced"] and m["outcome_again"] == m["outcome_in_run"],
+              f"{v}: the re-run encounter's outcome {m['outcome_again']} is not the run's {m['outcome_in_run']}")
+        check(sum(m["sizes"]) <= mov.get("max_particles", 40), f"{v}: chosen pair larger than max_particles")
+        check(m["event"] in expected_bounds(cfg)[0][:-1], f"{v}: event {m['event']} has no stored input snapshot")
+        with open(os.path.join(d, m["movie"]), "rb") as f:
+            head = f.read(16)
+        check(head[magic[0]:magic[0] + len(magic[1])] == magic[1], f"{v}: {m['movie']} is not a {fmt}")
+        with open(os.path.join(d, m["still"]), "rb") as f:
+            check(f.read(4) == b"\x89PNG", f"{v}: the still is not a PNG")
+        with h5py.File(os.path.join(d, f"{v}.h5"), "r") as f:
+            check(f.attrs["format"] in (b"shearagg-trajectory", "shearagg-trajectory") and len(f["time"]) == m["frames"]
+                  and m["frames"] >= 2, f"{v}: trajectory {v}.h5 ({m['frames']} frames)")
+        check(os.path.exists(os.path.join(d, f"{v}.xdmf")), f"{v}: no {v}.xdmf")
+        for ref in (f'href="movies/{v}.{fmt}"', f'href="movies/{v}.png"', f'href="movies/{v}.xdmf"'):
+            check(ref in html, f"report.html does not reference {ref}")
+    tag = '<video controls' if fmt == "mp4" else '<img class="movie" src="data:image/gif;base64,'
+    check(html.count(tag) == len(variant_names(cfg)), f"report.html does not show the {len(variant_names(cfg))} movies")
+    if fmt == "mp4":
+        check(html.count('poster="data:image/png;base64,') == len(variant_names(cfg)) and
+              html.count('<source src="data:video/mp4;base64,') == len(variant_names(cfg)),
+              "report.html: every video with its still as poster and the movie embedded")
+    print(f"  movies: {len(variant_names(cfg))} ({fmt}) with still and trajectory, shown in report.html")
 
 
 def load_cfg(name):
@@ -337,6 +455,39 @@ def t_e2e(c):
     c.smk(d, cfg["_path"])
     print(f"  tiny ballistic run: {time.time() - t0:.1f} s")
     check_run(c, d, cfg)
+    check_orphans_cleaned(c, d, cfg)
+
+
+def check_orphans_cleaned(c, d, cfg):
+    """A figure script killed mid-write leaves its temporary next to its output
+    (workflow/scripts/wfutil.py atomic_path: .<stem>.<8 characters>.tmp<ext>; the C++ tools':
+    .<name>.tmp.<pid>). The rule that rewrites the output removes its own (checked with
+    --no-hooks, which skips the run-start sweep), and a run that starts removes the others."""
+    figs = os.path.join(d, "results", cfg["run"], "figures")
+    mine = [os.path.join(figs, ".fig3_sauter_diameter.k1ll3d_x.tmp.png"),
+            os.path.join(figs, ".fig3_sauter_diameter.pdf.tmp.4242")]
+    others = [os.path.join(figs, ".fig1_mean_size.a8Z_0q2w.tmp.pdf"),
+              os.path.join(d, "results", cfg["run"], ".summary.gU3_k2pq.tmp.json")]  # (the report is remade)
+    keep = os.path.join(figs, ".fig3_sauter_diameter.notes")  # not a temporary: stays
+    for p in mine + others + [keep]:
+        with open(p, "wb") as f:
+            f.write(b"half a figure")
+    for ext in ("png", "pdf"):
+        os.remove(os.path.join(figs, f"fig3_sauter_diameter.{ext}"))  # the killed job's output is missing
+    p = c.smk(d, cfg["_path"], ["--no-hooks"])
+    check(re.search(r"^figure\s+1\b", p.stdout, re.M) or "fig3_sauter_diameter" in p.stdout + p.stderr,
+          f"figure 3 was not made again:\n{p.stdout[-2000:]}")
+    check(os.path.exists(os.path.join(figs, "fig3_sauter_diameter.png")), "figure 3 not rewritten")
+    check(not any(os.path.exists(x) for x in mine), "the figure rule left the orphaned temporaries of its output")
+    check(all(os.path.exists(x) for x in others), "--no-hooks: other outputs' temporaries already gone")
+    p = c.smk(d, cfg["_path"])  # nothing to do, but a run starts
+    check("Nothing to be done" in p.stdout + p.stderr, "the second run had work to do")
+    check(not any(os.path.exists(x) for x in others), f"a starting run left orphaned temporaries: "
+          f"{[x for x in others if os.path.exists(x)]}")
+    check("orphaned temporary" in p.stdout + p.stderr, "the run start does not say what it removed")
+    check(os.path.exists(keep), "the run start removed a file that is not a temporary")
+    os.remove(keep)
+    print("  orphaned figure temporaries: removed by the rule that rewrites the figure and at the run start")
 
 
 def t_e2e_dem(c):
@@ -461,6 +612,38 @@ def t_resume(c):
           f"segment 20 -> 40 did not resume from its intermediate snapshot: {prog[40]['resumed_from_event']}")
     check(prog[60]["resumed_from_event"] is not None and prog[60]["resumed_from_event"] >= 47,
           f"segment 40 -> 60 did not resume from its intermediate snapshot: {prog[60]['resumed_from_event']}")
+    # 3b) The records of the two interrupted segments keep every attempt: the first ended by the
+    #     Ctrl-C (Snakemake may pass it on as SIGTERM) or the hard kill (no word: "killed"), the
+    #     second finished; the attempts' events tile the segment, their outcomes are the history's
+    #     and add up to the record's, and the record's wall times are their sums.
+    final = snapshot_data(os.path.join(rd, "snapshots", "e0000060.h5"))
+    hist_out = [x.decode() if isinstance(x, bytes) else str(x) for x in final["history/outcome"]]
+    for end, first in ((40, ("interrupted", "terminated")), (60, ("killed",))):
+        r = prog[end]
+        att = r.get("attempts") or []
+        check(r.get("format_version") == 2 and len(att) == 2, f"segment -> {end}: attempts {att}")
+        check(att[0]["status"] in first and att[1]["status"] == "finished",
+              f"segment -> {end}: attempt statuses {[t['status'] for t in att]}, expected {first[0]}, finished")
+        check(att[0]["events"][0] == end - 20 and att[0]["events"][1] == att[1]["events"][0] == r["resumed_from_event"]
+              and att[1]["events"][1] == end, f"segment -> {end}: attempt events {[t['events'] for t in att]}")
+        total = {}
+        for t in att:
+            lo, hi = t["events"]
+            want = {}
+            for o in hist_out[lo + 1:hi + 1]:  # history row e + 1 is event e
+                want[o] = want.get(o, 0) + 1
+            check(t["outcomes"] == want, f"segment -> {end} attempt {t['attempt']}: outcomes {t['outcomes']}, "
+                                         f"history {want}")
+            for o, n in want.items():
+                total[o] = total.get(o, 0) + n
+            # every attempt ran events (>= 6 before its kill, test points above) and took time
+            check(t["wall_s"] > 0 and t["dem_wall_s"] > 0 and hi - lo >= 6, f"segment -> {end}: attempt {t}")
+        check(r["outcomes"] == total and sum(total.values()) == 20, f"segment -> {end}: outcomes {r['outcomes']}")
+        # sums of the attempts' times (the same floats added in the same order)
+        check(r["wall_s"] == sum(t["wall_s"] for t in att) and r["dem_wall_s"] == sum(t["dem_wall_s"] for t in att),
+              f"segment -> {end}: wall_s {r['wall_s']} is not the attempts' sum")
+    check([t["status"] for t in prog[20]["attempts"]] == ["finished"], "segment -> 20 ran once")
+    print("  resumed segments' records: both attempts each (interrupted/killed + finished), outcomes and times")
     # 4) Same result as the uninterrupted run: every snapshot, table and fit.
     snaps = compare_runs(ref, intr, cfg, "the uninterrupted run")
     # 5) Settings that do not change results do not trigger recomputation.

@@ -1,4 +1,5 @@
-# End-to-end test with the Stokesian-dynamics DEM (test_workflow.py e2e-dem): a few events only.
+# End-to-end test with the Stokesian-dynamics DEM (test_workflow.py e2e-dem): a few events only,
+# and the movies (one per variant, few frames to keep the test short).
 run: tiny_dem
 populations: [A, B]
 realizations: 2
@@ -15,6 +16,8 @@ analysis:
   fractal_bootstrap: 100
   plot_every: 1
   render_sizes: 1
+movies:
+  max_frames: 24
 resources:
   segment_minutes_per_event: 30
 model:

@@ -208,6 +208,28 @@ if len(PREV) > config["max_segments"]:
         "raise segment_events",
     )
 
+# Movies (docs/workflow.md "Movies"): the variants whose resolver writes a trajectory.
+MOV = config["movies"]
+MOVIE_VARIANTS = (
+    [v for v in POPS if run_config_doc(v, 0)["dem"]["model"] == "stokesian"] if MOV["enabled"] else []
+)
+MOVIE_EXT = MOV["format"]
+if MOVIE_VARIANTS and MOVIE_EXT == "mp4" and not shutil.which("ffmpeg"):
+    logger.warning("shearagg: ffmpeg not found: the movies are animated GIFs (movies.format: gif)")
+    MOVIE_EXT = "gif"
+
+
+def movie_files(v):
+    d = os.path.join(RUN_DIR, "movies")
+    return {
+        "trajectory": os.path.join(d, f"{v}.xdmf"),
+        "trajectory_h5": os.path.join(d, f"{v}.h5"),
+        "movie": os.path.join(d, f"{v}.{MOVIE_EXT}"),
+        "still": os.path.join(d, f"{v}.png"),
+        "manifest": os.path.join(d, f"{v}.json"),
+    }
+
+
 FIGURES = [
     "fig1_mean_size",
     "fig2_monomer_dimer_fractions",
@@ -305,3 +327,26 @@ import snakemake as _snakemake_module
 
 def _progress_all(w=None):
     return [progress_file(p, k, b) for p, k in all_runs() for b in BOUNDS[1:]]
+
+
+# ------------------------------------------------------------------ orphaned temporaries
+# A figure (or summary, report, movie) script killed mid-write leaves its temporary next to
+# its output (wfutil.atomic_path: .<stem>.XXXXXXXX.tmp<ext>). The rule that rewrites the
+# output removes its own (atomic_path does); in addition a local run removes every one of
+# these folders' temporaries when it starts: it holds Snakemake's lock, so no job of
+# another run writes there. (Not with a cluster executor: jobs of a killed run may still
+# be running on the cluster.)
+def _orphan_folders():
+    return [RUN_DIR, os.path.join(RUN_DIR, "figures"), os.path.join(RUN_DIR, "movies")]
+
+
+onstart:
+    if workflow.run_local:
+        import sys as _sys
+
+        _sys.path.insert(0, SCRIPTS)
+        from wfutil import remove_stale_temporaries
+
+        for _folder in _orphan_folders():
+            for _p in remove_stale_temporaries(_folder):
+                logger.info(f"shearagg: removed {_p}, an orphaned temporary of an interrupted job")

@@ -25,6 +25,7 @@ rule summary:
         snapshots=[snapshot(p, k, EVENTS) for p, k in all_runs()],
         final_morph=_morph_at(EVENTS),
         ar_morph=_morph_at(AR_EVENT),
+        fractal_morph=[m for n in FRACTAL_EVENTS for m in _morph_at(n)],
         fits=[os.path.join(RUN_DIR, p, "fractal_fit.json") for p in POPS],
         progress=_progress_all(),
     output:
@@ -33,7 +34,8 @@ rule summary:
         opts=(
             f"--run {RUN} --final-event {EVENTS} --ar-event {AR_EVENT} "
             f"--ar-min-size {AN['ar_min_size']} --ar-bin-width {AN['ar_bin_width']} "
-            f"--ar-threshold {AN['ar_threshold']}"
+            f"--ar-threshold {AN['ar_threshold']} --fractal-min-size {AN['fractal_min_size']} "
+            f"--min-samples {AN['min_samples']} --min-realizations {AN['min_realizations']}"
         ),
     log:
         logfile("summary.log"),
@@ -49,6 +51,7 @@ rule summary:
         "\"$SHEARAGG_PYTHON\" \"$SHEARAGG_SCRIPTS/summary.py\" --out {output:q} {params.opts} "
         "--histories {input.histories:q} --snapshots {input.snapshots:q} "
         "--final-morph {input.final_morph:q} --ar-morph {input.ar_morph:q} "
+        "--fractal-morph {input.fractal_morph:q} "
         "--fits {input.fits:q} --progress {input.progress:q} > {log:q} 2>&1"
 
 
@@ -59,10 +62,20 @@ rule report:
         run_configs=[os.path.join(rdir(p, k), "config.json") for p, k in all_runs()],
         progress=_progress_all(),
         figures=[os.path.join(RUN_DIR, "figures", f"{f}.png") for f in FIGURES],
+        movies=[movie_files(v)["manifest"] for v in MOVIE_VARIANTS],
+        movie_files=[movie_files(v)[x] for v in MOVIE_VARIANTS for x in ("movie", "still")],
     output:
         os.path.join(RUN_DIR, "report.html"),
     params:
         run=RUN,
+        movies=lambda w, input: ("--movies " + " ".join(f"'{m}'" for m in input.movies)) if input.movies else "",
+        no_movies=(
+            ""
+            if MOVIE_VARIANTS
+            else "--no-movies-reason '"
+            + ("movies.enabled is false" if not MOV["enabled"] else "no variant uses the Stokesian DEM")
+            + "'"
+        ),
         smk=_snakemake_module.__version__,
     log:
         logfile("report.log"),
@@ -77,5 +90,5 @@ rule report:
     shell:
         "\"$SHEARAGG_PYTHON\" \"$SHEARAGG_SCRIPTS/report.py\" --out {output:q} --run {params.run} --summary {input.summary:q} "
         "--workflow-config {input.config:q} --run-configs {input.run_configs:q} "
-        "--progress {input.progress:q} --figures {input.figures:q} "
+        "--progress {input.progress:q} --figures {input.figures:q} {params.movies} {params.no_movies} "
         "--snakemake-version {params.smk} > {log:q} 2>&1"

@@ -160,6 +160,61 @@ properties:
         maximum: 6
         default: 3
         description: Number of size classes pictured in figure 4 (one aggregate per population each).
+      min_samples:
+        type: integer
+        minimum: 1
+        default: 30
+        description: >
+          summary.json and the report flag a shape statistic (d_f and k_f of E28, the size-bin
+          means of <n_c> and <theta>, the AR mode and fraction) computed from fewer distinct
+          aggregates than this (docs/workflow.md, "Sample sizes").
+      min_realizations:
+        type: integer
+        minimum: 1
+        default: 3
+        description: >
+          summary.json and the report flag the final numbers over realizations (<P>, d32,
+          monomer + dimer fraction, gammadot t: mean and sd) from fewer realizations than this.
+  movies:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >
+      Movies of one chosen encounter per variant (docs/workflow.md "Movies"): re-run with
+      dem-encounter --trajectory from a stored snapshot and rendered by tools/render-movie.py;
+      only for variants whose resolver is the Stokesian DEM (the others have no trajectory).
+    properties:
+      enabled:
+        type: boolean
+        default: true
+        description: Make the movies (results/<run>/movies/) and show them in the report.
+      max_particles:
+        type: integer
+        minimum: 2
+        default: 40
+        description: >
+          Only encounters with P_i + P_j <= this are chosen: the re-run costs one encounter of
+          that size (docs/performance.md: 2-3 s for 10 particles, ~100 s for 50).
+      stride:
+        type: integer
+        minimum: 1
+        default: 50
+        description: DEM steps between trajectory frames (dem-encounter --stride).
+      max_frames:
+        type: integer
+        minimum: 2
+        default: 150
+        description: At most this many frames in the movie, evenly spread (render-movie --max-frames).
+      fps:
+        type: number
+        exclusiveMinimum: 0
+        default: 15
+        description: Frames per second of the movie.
+      format:
+        type: string
+        enum: [mp4, gif]
+        default: mp4
+        description: mp4 (H.264 through ffmpeg; an animated GIF when ffmpeg is not on PATH) or gif.
   resources:
     type: object
     additionalProperties: false

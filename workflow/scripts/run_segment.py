@@ -14,6 +14,13 @@ snapshot with the same configuration). The random stream of event n depends only
 On success the last snapshot is moved onto --out and a progress record (JSON) is
 written; the per-event files are moved to --keep-dir (if given) or deleted. On
 failure everything in work/ is kept for debugging.
+
+Every attempt at the segment (a first run, and each resume after an interruption, a
+failure or a hard kill) is recorded in work/attempts.json as it goes (rewritten after each
+event), so the progress record lists all of them: the events each contributed, their
+outcomes, wall and DEM times, and how the attempt ended (finished, interrupted,
+terminated, failed, or killed = it ended without a word; its wall time then runs to its
+last finished event).
 """
 import argparse
 import glob
@@ -22,6 +29,7 @@ import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -31,6 +39,15 @@ from datetime import datetime, timezone
 from wfutil import WorkflowScriptError, atomic_path, read_snapshot, write_json
 
 PROG = "run_segment"
+RECORD_FORMAT, RECORD_VERSION = "shearagg-segment-record", 2  # 2: with "attempts"
+
+
+class Terminated(Exception):
+    """SIGTERM (a cluster's time limit, Snakemake stopping its jobs)."""
+
+
+def _on_sigterm(signum, frame):
+    raise Terminated()
 
 
 def now_iso():
@@ -42,6 +59,8 @@ class Segment:
         self.a = a
         self.log = open(a.log, "a", encoding="utf-8")
         self.bin = a.bin_dir
+        self.attempts = None  # the attempts of this segment (work/attempts.json), once work/ is known
+        self.t_attempt = time.monotonic()
 
     def say(self, msg, console=False):
         line = f"[{now_iso()}] {msg}"
@@ -102,6 +121,7 @@ class Segment:
         for tmp in glob.glob(os.path.join(a.work, ".*.tmp*")):  # a killed tool's temporary file
             os.remove(tmp)
         write_json(marker, ident)
+        self.load_attempts()
         best = (a.start, a.snapshot)
         t_start = list(start["history"]["time"])
         for path in glob.glob(os.path.join(a.work, "e*.h5")):
@@ -124,12 +144,83 @@ class Segment:
                 self.say(f"ignoring {path}: it does not continue {a.snapshot}")
         return best
 
+    # -- attempts -------------------------------------------------------------
+    def attempts_path(self):
+        return os.path.join(self.a.work, "attempts.json")
+
+    def load_attempts(self):
+        """The earlier attempts at this segment (kept in its work folder); one that is still
+        'running' ended without a word (kill -9, power cut): it was killed."""
+        try:
+            with open(self.attempts_path(), encoding="utf-8") as f:
+                att = json.load(f)
+            if not isinstance(att, list):
+                raise ValueError("not a list")
+        except FileNotFoundError:
+            att = []
+        except (OSError, ValueError) as e:
+            self.say(f"ignoring {self.attempts_path()}: {e} (the earlier attempts' times are lost)")
+            att = []
+        for t in att:
+            if t.get("status") == "running":
+                t["status"] = "killed"
+        self.attempts = att
+
+    def begin_attempt(self, n):
+        self.attempts.append({"attempt": len(self.attempts) + 1, "status": "running", "from_event": n,
+                              "to_event": n, "wall_s": 0.0, "dem_wall_s": 0.0, "started": now_iso(),
+                              "ended": now_iso()})
+        self.save_attempts()
+
+    def update_attempt(self, status=None, to_event=None, dem_wall=None, message=None):
+        if not self.attempts:
+            return
+        t = self.attempts[-1]
+        t["wall_s"] = time.monotonic() - self.t_attempt
+        t["ended"] = now_iso()
+        if to_event is not None:
+            t["to_event"] = to_event
+        if dem_wall is not None:
+            t["dem_wall_s"] = dem_wall
+        if status is not None:
+            t["status"] = status
+        if message is not None:
+            t["message"] = message
+        self.save_attempts()
+
+    def save_attempts(self):
+        if not os.path.isdir(self.a.work):  # finished and cleaned: nothing to keep
+            return
+        try:
+            write_json(self.attempts_path(), self.attempts)
+        except OSError as e:  # the record of the times is not worth failing the segment for
+            self.say(f"cannot write {self.attempts_path()}: {e}")
+
+    def attempts_record(self, outcome_rows):
+        """The attempts as the progress record lists them: attempt i contributed the events
+        from its start to the next attempt's start (the event it resumed from), and their
+        outcomes are those of the final history (outcome_rows[e - start] for event e)."""
+        a = self.a
+        out = []
+        for i, t in enumerate(self.attempts):
+            lo = int(t["from_event"])
+            hi = int(self.attempts[i + 1]["from_event"]) if i + 1 < len(self.attempts) else a.end
+            hi = max(lo, hi)
+            rec = {k: t[k] for k in ("attempt", "status", "wall_s", "dem_wall_s", "started", "ended")}
+            rec["events"] = [lo, hi]
+            rec["outcomes"] = dict(Counter(outcome_rows[lo - a.start:hi - a.start]))
+            if "message" in t:
+                rec["message"] = t["message"]
+            out.append(rec)
+        return out
+
     # -- main loop ------------------------------------------------------------
     def main(self):
         a = self.a
         t0 = time.monotonic()
         started = now_iso()
         n, cur = self.start_state()
+        self.begin_attempt(n)
         resumed = n if n != a.start else None
         self.say(f"segment events {a.start} -> {a.end} (of {a.total}); "
                  + (f"resuming from intermediate snapshot at event {n}" if resumed else "starting"),
@@ -159,22 +250,35 @@ class Segment:
                 if cur != a.snapshot:
                     os.remove(cur)
             cur, n = nxt, n + 1
+            self.update_attempt(to_event=n, dem_wall=dem_wall)
         final = read_snapshot(cur)
         self.check(final)
+        self.update_attempt(status="finished", to_event=n, dem_wall=dem_wall)
+        # Outcomes of every event of the segment, whichever attempt ran it: the final history
+        # (row 0 is the initial state, row e + 1 event e).
+        rows = list(final["history"]["outcome"][a.start + 1:a.end + 1])
+        attempts = self.attempts_record(rows)
         nd = int(final["attrs"]["n_doublings"])
         sizes = final["sizes"]
         wall = time.monotonic() - t0
         gt = final["attrs"]["time"] * final["attrs"]["shear_rate"]
         record = {
+            "format": RECORD_FORMAT, "format_version": RECORD_VERSION,
             "run": a.label, "start": a.start, "end": a.end, "total_events": a.total,
             "resumed_from_event": resumed, "events_this_attempt": a.end - (resumed or a.start),
             "time_s": final["attrs"]["time"], "gammadot_t": gt,
             "n_aggregates": int(len(sizes)), "largest_P": int(sizes.max()),
             "mean_P": float(sizes.mean()), "n_particles": int(sizes.sum()), "n_doublings": nd,
-            "outcomes": dict(outcomes), "wall_s": wall, "dem_wall_s": dem_wall,
-            "started": started, "finished": now_iso(), "seed": int(final["attrs"]["seed"]),
-            "population": final["attrs"]["population"],
+            # all attempts: the segment's outcomes, and the sums of their wall and DEM times
+            "outcomes": dict(Counter(rows)), "wall_s": sum(t["wall_s"] for t in attempts),
+            "dem_wall_s": sum(t["dem_wall_s"] for t in attempts), "attempts": attempts,
+            "wall_s_this_attempt": wall, "dem_wall_s_this_attempt": dem_wall,
+            "started": attempts[0]["started"], "started_this_attempt": started, "finished": now_iso(),
+            "seed": int(final["attrs"]["seed"]), "population": final["attrs"]["population"],
         }
+        if Counter(rows) != outcomes + Counter(r for t in attempts[:-1] for r in
+                                                rows[t["events"][0] - a.start:t["events"][1] - a.start]):
+            raise WorkflowScriptError("the outcomes of this attempt differ from the final history's")
         write_json(a.progress, record)
         if cur == a.snapshot:  # empty segment cannot happen (start < end), but stay safe
             raise WorkflowScriptError("empty segment")
@@ -251,16 +355,20 @@ def main():
         return 2
     os.makedirs(os.path.dirname(os.path.abspath(a.log)), exist_ok=True)
     seg = Segment(a)
+    signal.signal(signal.SIGTERM, _on_sigterm)
     try:
         seg.main()
     except WorkflowScriptError as e:
+        seg.update_attempt(status="failed", message=str(e))
         seg.say(f"FAILED: {e}")
         print(f"{PROG}: {a.label} events {a.start}-{a.end}: {e}", file=sys.stderr)
         return 1
-    except KeyboardInterrupt:
-        seg.say(f"interrupted; {a.work} is kept, a restart resumes from its last snapshot")
-        print(f"{PROG}: {a.label} events {a.start}-{a.end}: interrupted", file=sys.stderr)
-        return 130
+    except (KeyboardInterrupt, Terminated) as e:
+        how = "terminated" if isinstance(e, Terminated) else "interrupted"
+        seg.update_attempt(status=how)
+        seg.say(f"{how}; {a.work} is kept, a restart resumes from its last snapshot")
+        print(f"{PROG}: {a.label} events {a.start}-{a.end}: {how}", file=sys.stderr)
+        return 130 if how == "interrupted" else 143
     return 0
 
 

@@ -7,6 +7,14 @@ realizations), d_f and k_f of E28 with their 95 % bootstrap intervals, mean <n_c
 in the largest size bins (2^m <= P < 2^(m+1)) of the final snapshots, mode of the AR
 distribution (P >= ar_min_size, at ar_event) and the fraction above ar_threshold, events
 simulated, seeds and wall times (sum of the segment jobs).
+
+Every headline figure carries its sample size `n` = {realizations, rows, distinct_aggregates}
+and `below_minimum` (docs/workflow.md "Sample sizes"): rows are the table rows it was computed
+from, distinct aggregates count once the rows of one realization with the same P and the same
+measured shape (bonds, Rg, semi-axes: an aggregate unchanged between two sampled snapshots, or
+a doubling clone, an exact copy). Shape statistics (E28 fit, size bins, AR) are flagged below
+--min-samples distinct aggregates, the final numbers over realizations below
+--min-realizations realizations; `samples.flagged` lists every flagged figure.
 """
 import argparse
 import math
@@ -20,6 +28,29 @@ import wfdata as D
 from wfutil import WorkflowScriptError, read_json, read_snapshot, write_json
 
 PROG = "summary"
+FORMAT_VERSION = 3  # 3: n and below_minimum on every headline figure, key samples (2: variants; 1: populations)
+SHAPE_COLUMNS = ("P", "n_bonds", "Rg_a", "a1_a", "a2_a", "a3_a")
+
+
+def shape_keys(morph, pop, event, select=None):
+    """One key per row of the morphology tables of pop at event (all realizations): the
+    realization and the row's P and shape as printed (shortest round-trip decimals). Equal
+    keys are the same aggregate: snapshots store every aggregate about its own centre of mass
+    and a doubling clone is a bit-for-bit copy, so both give identical numbers, while two
+    aggregates that merely look alike (two dimers) differ in the last digits (their JKR gaps)."""
+    keys = []
+    for k in sorted(morph.get(pop, {})):
+        t = morph[pop][k].get(event)
+        if t is None:
+            continue
+        sel = np.ones(len(t["P"]), bool) if select is None else select(t)
+        cols = [np.asarray(t[c], float)[sel] for c in SHAPE_COLUMNS]
+        keys += [(k,) + tuple(row) for row in zip(*cols)]
+    return keys
+
+
+def n_block(rows, distinct, realizations):
+    return {"rows": int(rows), "distinct_aggregates": int(distinct), "realizations": int(realizations)}
 
 
 def ms(values):
@@ -28,7 +59,7 @@ def ms(values):
             "values": [D.finite_or_none(x) for x in v]}
 
 
-def size_bins(P, nc, th, n_largest):
+def size_bins(P, nc, th, keys, n_largest, min_samples, n_real):
     out = []
     m_max = int(math.floor(math.log2(P.max())))
     for m in range(m_max, -1, -1):
@@ -37,8 +68,10 @@ def size_bins(P, nc, th, n_largest):
         if not sel.any():
             continue
         t = th[sel][np.isfinite(th[sel])]
+        distinct = len({keys[i] for i in np.nonzero(sel)[0]})
         out.append({
             "P_min": lo, "P_max_exclusive": hi, "count": int(sel.sum()),
+            "n": n_block(sel.sum(), distinct, n_real), "below_minimum": distinct < min_samples,
             "mean_coordination": D.finite_or_none(nc[sel].mean()),
             "sd_coordination": D.finite_or_none(nc[sel].std(ddof=1)) if sel.sum() > 1 else None,
             "mean_theta_deg": D.finite_or_none(t.mean()) if t.size else None,
@@ -69,18 +102,35 @@ def main():
     ap.add_argument("--ar-bin-width", type=float, required=True)
     ap.add_argument("--ar-threshold", type=float, required=True)
     ap.add_argument("--n-largest-bins", type=int, default=2)
+    ap.add_argument("--fractal-morph", nargs="+", required=True,
+                    help="the morphology tables the E28 fits were made from (for their sample sizes)")
+    ap.add_argument("--fractal-min-size", type=int, required=True)
+    ap.add_argument("--min-samples", type=int, required=True,
+                    help="shape statistics from fewer distinct aggregates are flagged")
+    ap.add_argument("--min-realizations", type=int, required=True,
+                    help="numbers over realizations from fewer realizations are flagged")
     a = ap.parse_args()
 
     hists = D.load_histories(a.histories)
     fin = D.load_morph(a.final_morph)
     arm = D.load_morph(a.ar_morph)
+    frm = D.load_morph(a.fractal_morph)
     snaps = {D.run_of(p): read_snapshot(p) for p in a.snapshots}
     fits = {os.path.basename(os.path.dirname(p)): read_json(p) for p in a.fits}
     prog = {}
     for p in a.progress:
         prog.setdefault(D.run_of(p), []).append(read_json(p))
 
-    out = {"format": "shearagg-run-summary", "format_version": 2, "run": a.run,
+    flagged = []
+    out = {"format": "shearagg-run-summary", "format_version": FORMAT_VERSION, "run": a.run,
+           "samples": {"min_distinct_aggregates": a.min_samples, "min_realizations": a.min_realizations,
+                       "distinct_aggregates": "rows of one realization with the same P, bonds, Rg and semi-axes "
+                                              "count once (an unchanged aggregate in two snapshots, a doubling "
+                                              "clone)",
+                       "rule": "shape statistics (fractal, size bins, aspect ratio) are flagged below "
+                               "min_distinct_aggregates distinct aggregates, the final numbers over realizations "
+                               "below min_realizations realizations (docs/workflow.md, Sample sizes)",
+                       "flagged": flagged},
            "notes": {"sd": "sample standard deviation over realizations (ddof = 1); null for one realization",
                      "d32": "Sauter diameter E27 from the outer radii",
                      "fractal": "E28 fitted by fit-fractal; 95 % percentile-bootstrap intervals",
@@ -91,17 +141,24 @@ def main():
         ks = sorted(hists[pop])
         last = {k: {c: hists[pop][k][c][-1] for c in hists[pop][k]} for k in ks}
         radius = float(snaps[(pop, ks[0])]["attrs"]["radius"])
+        fin_keys = shape_keys(fin, pop, a.final_event)
+        n_final = n_block(sum(int(last[k]["n_aggregates"]) for k in ks), len(set(fin_keys)), len(ks))
+        few_real = len(ks) < a.min_realizations
+
+        def over_real(values):
+            return dict(ms(values), n=n_final, below_minimum=few_real)
+
         res = {
             "population": str(snaps[(pop, ks[0])]["attrs"]["population"]),
             "realizations": len(ks),
             "seeds": [int(snaps[(pop, k)]["attrs"]["seed"]) for k in ks],
             "events_simulated": [int(snaps[(pop, k)]["attrs"]["next_event"]) for k in ks],
-            "final_gammadot_t": ms([last[k]["gammadot_t"] for k in ks]),
-            "final_time_s": ms([last[k]["time_s"] for k in ks]),
-            "final_mean_size": ms([last[k]["mean_size"] for k in ks]),
-            "final_d32_m": ms([last[k]["d32_m"] for k in ks]),
-            "final_d32_a": ms([last[k]["d32_m"] / radius for k in ks]),
-            "final_monomer_plus_dimer_fraction": ms([last[k]["monomer_fraction"] + last[k]["dimer_fraction"]
+            "final_gammadot_t": over_real([last[k]["gammadot_t"] for k in ks]),
+            "final_time_s": over_real([last[k]["time_s"] for k in ks]),
+            "final_mean_size": over_real([last[k]["mean_size"] for k in ks]),
+            "final_d32_m": over_real([last[k]["d32_m"] for k in ks]),
+            "final_d32_a": over_real([last[k]["d32_m"] / radius for k in ks]),
+            "final_monomer_plus_dimer_fraction": over_real([last[k]["monomer_fraction"] + last[k]["dimer_fraction"]
                                                      for k in ks]),
             "final_n_aggregates": [int(last[k]["n_aggregates"]) for k in ks],
             "final_largest_P": [int(snaps[(pop, k)]["sizes"].max()) for k in ks],
@@ -118,15 +175,25 @@ def main():
             "r_squared": f.get("r_squared"),
             "status": f.get("status", "fitted" if f.get("d_f") is not None else "missing"),
         }
+        fr_keys = [key for n in sorted({e for k in frm.get(pop, {}) for e in frm[pop][k]})
+                   for key in shape_keys(frm, pop, n, lambda t: np.asarray(t["P"]) >= a.fractal_min_size)]
+        res["fractal"]["n"] = n_block(len(fr_keys), len(set(fr_keys)), len({key[0] for key in fr_keys}))
+        res["fractal"]["below_minimum"] = len(set(fr_keys)) < a.min_samples
+        if f.get("n_aggregates") is not None and f["n_aggregates"] != len(fr_keys):
+            raise WorkflowScriptError(f"{pop}/fractal_fit.json: fitted on {f['n_aggregates']} aggregates, but the "
+                                      f"morphology tables given have {len(fr_keys)} with P >= {a.fractal_min_size}")
         P = D.pooled(fin, pop, a.final_event, "P")
         res["largest_size_bins"] = size_bins(P, D.pooled(fin, pop, a.final_event, "mean_coordination"),
                                              D.pooled(fin, pop, a.final_event, "mean_theta_deg"),
-                                             a.n_largest_bins)
+                                             fin_keys, a.n_largest_bins, a.min_samples, len(ks))
         arv = D.pooled(arm, pop, a.ar_event, "AR")
         arP = D.pooled(arm, pop, a.ar_event, "P")
         arv = arv[arP >= a.ar_min_size]
+        ar_keys = shape_keys(arm, pop, a.ar_event, lambda t: np.asarray(t["P"]) >= a.ar_min_size)
         ar = {"event": a.ar_event, "min_size": a.ar_min_size, "count": int(arv.size),
-              "bin_width": a.ar_bin_width, "threshold": a.ar_threshold}
+              "bin_width": a.ar_bin_width, "threshold": a.ar_threshold,
+              "n": n_block(arv.size, len(set(ar_keys)), len({key[0] for key in ar_keys})),
+              "below_minimum": len(set(ar_keys)) < a.min_samples}
         if arv.size:
             edges = D.ar_edges(arv.max(), a.ar_bin_width)
             counts, _ = np.histogram(arv, bins=edges)
@@ -156,6 +223,11 @@ def main():
                                                         for k in ks],
                               "segments_per_realization": [len(prog.get((pop, k), [])) for k in ks]}
         out["variants"][pop] = res
+        for key, v in res.items():
+            if isinstance(v, dict) and v.get("below_minimum"):
+                flagged.append(f"{pop}.{key}")
+        flagged += [f"{pop}.largest_size_bins[{i}]" for i, b in enumerate(res["largest_size_bins"])
+                    if b["below_minimum"]]
     allrecs = [r for recs in prog.values() for r in recs]
     out["wall_time_s"] = {
         "sum_of_segment_jobs": sum(r["wall_s"] for r in allrecs),

@@ -1,7 +1,9 @@
 """Small helpers shared by the workflow scripts: atomic writes, snapshot reading, errors."""
 import contextlib
+import glob
 import json
 import os
+import re
 import sys
 import tempfile
 
@@ -15,16 +17,51 @@ def fail(prog, message, code=1):
     sys.exit(code)
 
 
+def _temp_name(path):
+    """(prefix, suffix) of atomic_path's temporaries of `path`: .<stem>.<8 random>.tmp<ext>."""
+    stem, ext = os.path.splitext(os.path.basename(path))
+    return f".{stem}.", f".tmp{ext}"
+
+
+def stale_temporaries(path):
+    """Temporaries of `path` left by a writer that was killed before its rename (a figure
+    script killed mid-write): atomic_path's own (.<stem>.XXXXXXXX.tmp<ext>, mkstemp's 8
+    characters) and the C++ tools' (.<name>.tmp.<pid>, lib/core/atomic_file.cpp)."""
+    folder = os.path.dirname(os.path.abspath(path))
+    prefix, suffix = _temp_name(path)
+    mine = re.compile(re.escape(prefix) + r"[A-Za-z0-9_]{8}" + re.escape(suffix) + r"\Z")
+    tools = re.compile(re.escape("." + os.path.basename(path) + ".tmp.") + r"[0-9]+\Z")
+    return sorted(p for p in glob.glob(os.path.join(glob.escape(folder), ".*"))
+                  if mine.match(os.path.basename(p)) or tools.match(os.path.basename(p)))
+
+
+def remove_stale_temporaries(folder):
+    """Remove every temporary (of either kind above) directly in `folder`; returns them.
+    Only for a folder no live job writes to (the start of a run, under Snakemake's lock)."""
+    pat = re.compile(r"\..+(\.[A-Za-z0-9_]{8}\.tmp|\.tmp\.[0-9]+)(\.[^./]*)?\Z")  # + render-movie's .X.tmp.<pid>.mp4
+    gone = []
+    for p in glob.glob(os.path.join(glob.escape(folder), ".*")):
+        if pat.match(os.path.basename(p)) and os.path.isfile(p):
+            with contextlib.suppress(FileNotFoundError):
+                os.remove(p)
+                gone.append(p)
+    return sorted(gone)
+
+
 @contextlib.contextmanager
 def atomic_path(path):
     """Yield a temporary path in the target's folder; rename it onto `path` on success.
 
-    Nothing is left at `path` (and the temporary is removed) if the body raises."""
+    Nothing is left at `path` (and the temporary is removed) if the body raises. Temporaries
+    of the same target left by an earlier writer that was killed are removed first (the
+    workflow runs one job per output, so such a writer is dead)."""
     folder = os.path.dirname(os.path.abspath(path))
     os.makedirs(folder, exist_ok=True)
-    base = os.path.basename(path)
-    stem, ext = os.path.splitext(base)
-    fd, tmp = tempfile.mkstemp(prefix=f".{stem}.", suffix=f".tmp{ext}", dir=folder)
+    for old in stale_temporaries(path):
+        with contextlib.suppress(FileNotFoundError):
+            os.remove(old)
+    stem, ext = _temp_name(path)
+    fd, tmp = tempfile.mkstemp(prefix=stem, suffix=ext, dir=folder)
     os.close(fd)
     try:
         yield tmp
