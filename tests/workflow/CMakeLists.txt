@@ -35,7 +35,9 @@ endfunction()
 shearagg_workflow_test(workflow_dryrun dryrun 120 0)
 shearagg_workflow_test(workflow_lint lint 120 0)
 shearagg_workflow_test(workflow_schema schema 120 0)
-shearagg_workflow_test(workflow_e2e_ballistic e2e 400 1)
+# e2e: the run, its checks and the orphaned-temporaries reruns; 253 s in the full suite on the
+# shared machine (load 7-10), 8 min alone at its worst: room for a busy machine
+shearagg_workflow_test(workflow_e2e_ballistic e2e 900 1)
 shearagg_workflow_test(workflow_e2e_dem e2e-dem 3600 1)
 shearagg_workflow_test(workflow_resume resume 300 1)
 shearagg_workflow_test(workflow_variants variants 400 1)
