@@ -632,3 +632,23 @@ TEST(CliConventions, DemEncounterRefusesOptionsItsModeDoesNotUse) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::exists(u.p("t.xyz")));
 }
+
+// One history-CSV writer: --export-history gives the bytes --history-csv wrote for the
+// same snapshot, and takes nothing else.
+TEST_F(BadInput, ExportHistoryWritesWhatHistoryCsvWrote) {
+  ASSERT_EQ(run_tool("population-update",
+                     "--config run.json --snapshot s0.h5 --event e0.json --encounter r0.h5 --out s1.h5 "
+                     "--history-csv during.csv",
+                     dir)
+                .code,
+            0);
+  const auto r = run_tool("population-update", "--export-history --snapshot s1.h5 -o after.csv", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string during = shearagg::testing::slurp(dir + "/during.csv");
+  EXPECT_EQ(shearagg::testing::slurp(dir + "/after.csv"), during);
+  EXPECT_EQ(during.rfind("event_index,events_done,", 0), 0u);
+  expect_failure("population-update", "--export-history --config run.json --snapshot s1.h5 -o x.csv", 2,
+                 {"--export-history takes only --snapshot and -o"}, "x.csv");
+  expect_failure("population-update", "--export-history -o x.csv", 2, {"needs --snapshot"}, "x.csv");
+  expect_failure("population-update", "--init -o x.h5", 2, {"--config is required"}, "x.h5");
+}

@@ -18,7 +18,7 @@ rule history:
     conda:
         "../envs/shearagg.yaml"
     shell:
-        "\"$SHEARAGG_PYTHON\" \"$SHEARAGG_SCRIPTS/export_history.py\" {input:q} {output:q} > {log:q} 2>&1"
+        "population-update --export-history --snapshot {input:q} -o {output:q} > {log:q} 2>&1"
 
 
 rule morphology:
