@@ -25,8 +25,8 @@
 
 namespace shearagg::dem {
 
-// A Rosenbrock W-method in the form without Jacobian-vector products (Hairer & Wanner
-// II, IV.7, (7.25), scaled to velocities): with W the Jacobian approximation and
+// A Rosenbrock W-method in the form without Jacobian-vector products (Hairer & Wanner,
+// Solving ODEs II, Section IV.7; scaled to velocities): with W the Jacobian approximation and
 // Y_i = y_n + h sum_{j<i} a_ij v_j,
 //   (I - gamma h W) v_i = f(Y_i) + sum_{j<i} c_ij v_j,
 //   y_{n+1} = y_n + h sum_i m_i v_i,   error estimate h sum_i e_i v_i.
@@ -39,7 +39,7 @@ struct RosenbrockTableau {
   std::vector<double> m, e;
   int embedded_order = 0;                 // order of the embedded solution: error ~ h^(q+1)
 
-  // From the classical coefficients (Hairer & Wanner (7.4)): alpha strictly lower
+  // From the classical coefficients (Hairer & Wanner, IV.7): alpha strictly lower
   // triangular, Gamma lower triangular with gamma on the diagonal, weights b and the
   // embedded weights bhat: a = alpha Gamma^-1 gamma, c = -(Gamma^-1 gamma) off the
   // diagonal, m = b Gamma^-1 gamma, e = (b - bhat) Gamma^-1 gamma.
