@@ -25,7 +25,8 @@ Vec3 checked_rod(const Vec3& u, const char* name) {
   const double norm = u.norm();
   // Rods are unit vectors; 1e-6 allows for the float round-trip of a stored file only.
   if (!std::isfinite(norm) || std::fabs(norm - 1.0) > 1e-6)
-    fail(ErrorKind::Input, std::string("bond ") + name + " is not a unit vector (|rod| = " + std::to_string(norm) + ")");
+    fail(ErrorKind::Input,
+         std::string("bond ") + name + " is not a unit vector (|rod| = " + std::to_string(norm) + ")");
   return u / norm;
 }
 
@@ -35,8 +36,9 @@ Vec3 checked_rod(const Vec3& u, const char* name) {
 
 const ContactPair* ContactSet::find(int a, int b) const {
   if (a > b) std::swap(a, b);
-  auto it = std::lower_bound(pairs_.begin(), pairs_.end(), std::make_pair(a, b),
-                             [](const ContactPair& p, const std::pair<int, int>& k) { return pair_less(p, k.first, k.second); });
+  auto it = std::lower_bound(
+      pairs_.begin(), pairs_.end(), std::make_pair(a, b),
+      [](const ContactPair& p, const std::pair<int, int>& k) { return pair_less(p, k.first, k.second); });
   if (it != pairs_.end() && it->a == a && it->b == b) return &*it;
   return nullptr;
 }
@@ -51,8 +53,9 @@ ContactPair& ContactSet::insert(ContactPair p) {
     std::swap(p.a, p.b);
     std::swap(p.spring.rod_a, p.spring.rod_b);  // phi_ba = phi_ab: d/dt of both is (Omega_b-Omega_a).n_ab
   }
-  auto it = std::lower_bound(pairs_.begin(), pairs_.end(), std::make_pair(p.a, p.b),
-                             [](const ContactPair& q, const std::pair<int, int>& k) { return pair_less(q, k.first, k.second); });
+  auto it = std::lower_bound(
+      pairs_.begin(), pairs_.end(), std::make_pair(p.a, p.b),
+      [](const ContactPair& q, const std::pair<int, int>& k) { return pair_less(q, k.first, k.second); });
   SHEARAGG_CHECK(it == pairs_.end() || it->a != p.a || it->b != p.b, "contact pair inserted twice");
   return *pairs_.insert(it, p);
 }
@@ -68,7 +71,8 @@ bool ContactSet::erase(int a, int b) {
 
 ContactPair contact_from_bond(const Bond& bond, int offset, const ContactModel& m) {
   if (bond.p == bond.q || bond.p < 0 || bond.q < 0)
-    fail(ErrorKind::Input, "bond with invalid particle indices " + std::to_string(bond.p) + ", " + std::to_string(bond.q));
+    fail(ErrorKind::Input,
+         "bond with invalid particle indices " + std::to_string(bond.p) + ", " + std::to_string(bond.q));
   if (bond.has_springs != m.springs)
     fail(ErrorKind::Mismatch, std::string("bond ") + (bond.has_springs ? "has" : "lacks") +
                                   " springs but the contact model is population " + (m.springs ? "B" : "A"));

@@ -114,12 +114,12 @@ class ForceField {
   // One state update after the particles moved from x_old to x_new and turned by theta
   // (rotation vectors Omega dt): advance_springs, then update_contacts at x_new, then
   // apply_yield at x_new.
-  StepReport advance(const std::vector<Vec3>& x_old, const std::vector<Vec3>& x_new,
-                     const std::vector<Vec3>& theta, ContactSet& contacts) const;
+  StepReport advance(const std::vector<Vec3>& x_old, const std::vector<Vec3>& x_new, const std::vector<Vec3>& theta,
+                     ContactSet& contacts) const;
   // Rods rotated by theta (Rodrigues), torsion += (theta_b - theta_a) . n_mid, n_mid the
   // normalised mean of the old and new bond normals (E15).
-  void advance_springs(const std::vector<Vec3>& x_old, const std::vector<Vec3>& x_new,
-                       const std::vector<Vec3>& theta, ContactSet& contacts) const;
+  void advance_springs(const std::vector<Vec3>& x_old, const std::vector<Vec3>& x_new, const std::vector<Vec3>& theta,
+                       ContactSet& contacts) const;
   // Hysteresis (docs/model.md 4.2): contact pairs with h > h_po are deleted (bond and springs);
   // other pairs with h <= 0 enter contact (population B: unstrained springs created).
   StepReport update_contacts(const std::vector<Vec3>& x, ContactSet& contacts) const;

@@ -40,7 +40,8 @@ void ContactParams::validate() const {
   require_positive("interactions.surface_energy", surface_energy);
   require_positive("interactions.youngs_modulus", youngs_modulus);
   require_finite("interactions.poisson_ratio", poisson_ratio);
-  if (poisson_ratio < 0.0 || poisson_ratio > 0.5) bad("interactions.poisson_ratio", "must lie in [0, 0.5]", poisson_ratio);
+  if (poisson_ratio < 0.0 || poisson_ratio > 0.5)
+    bad("interactions.poisson_ratio", "must lie in [0, 0.5]", poisson_ratio);
   require_non_negative("springs.k_t", k_t);
   require_non_negative("springs.k_phi", k_phi);
   require_positive("springs.xi_max", xi_max);
@@ -82,7 +83,8 @@ ContactModel make_model(const ContactParams& p, const Units& u) {
   if (!(u.length > 0.0) || !std::isfinite(u.length)) bad("system.radius", "(units.length) must be > 0", u.length);
   if (!(u.force > 0.0) || !std::isfinite(u.force)) bad("units.force", "must be > 0", u.force);
   if (!(p.xi_max < 2.0 * u.length))
-    bad("springs.xi_max", "must be smaller than the rod length 2a (the tangential elongation cannot exceed it)", p.xi_max);
+    bad("springs.xi_max", "must be smaller than the rod length 2a (the tangential elongation cannot exceed it)",
+        p.xi_max);
   ContactModel m;
   m.springs = p.population == PopulationModel::B;
   // Internal units: a = 1 (u.length is the particle radius), so every "a" below is 1.
@@ -93,9 +95,9 @@ ContactModel make_model(const ContactParams& p, const Units& u) {
   const double gamma = p.surface_energy / u.surface_energy();
   const double young = p.youngs_modulus / u.pressure();
   const double one_m_nu2 = 1.0 - p.poisson_ratio * p.poisson_ratio;
-  m.f_adh = 1.5 * M_PI * gamma;                                                           // E10
-  m.b0 = std::cbrt(9.0 * M_PI * gamma * one_m_nu2 / (2.0 * young));                       // E11
-  m.h_scale = m.b0 * m.b0;                                                                // b0^2/a, E11
+  m.f_adh = 1.5 * M_PI * gamma;                                                                           // E10
+  m.b0 = std::cbrt(9.0 * M_PI * gamma * one_m_nu2 / (2.0 * young));                                       // E11
+  m.h_scale = m.b0 * m.b0;                                                                                // b0^2/a, E11
   m.h_po = std::cbrt(3.0 * M_PI * M_PI * gamma * gamma * one_m_nu2 * one_m_nu2 / (8.0 * young * young));  // E12
   m.k_t = p.k_t / u.stiffness();
   m.k_phi = p.k_phi / u.torsional_stiffness();

@@ -14,7 +14,7 @@ Mat3 cross_matrix(const Vec3& v) {  // [v]x w = v x w
 
 // Re-anchor or cap one rod. sign = +1 for u_ab (points along +n), -1 for u_ba.
 bool yield_rod(const ContactModel& m, const Vec3& n, Vec3& u, double sign) {
-  const Vec3 pu = u - u.dot(n) * n;       // P u
+  const Vec3 pu = u - u.dot(n) * n;            // P u
   const double xi = m.rod_length * pu.norm();  // |xi| = L |P u|
   if (!(xi > m.xi_max)) return false;
   if (m.yield == YieldRule::Reanchor) {
@@ -49,10 +49,10 @@ PairLoads spring_loads(const ContactModel& m, const Vec3& d, const SpringState& 
   const Vec3 n = d.normalized();
   const SpringStrain e = spring_strain(m, d, s);
   PairLoads l;
-  l.f_a = m.k_t * (e.xi_ab - e.xi_ba);                                            // E13
-  l.f_b = -l.f_a;                                                                 // E13
-  l.t_a = m.rod_length * m.k_t * n.cross(e.xi_ab) + m.k_phi * s.torsion * n;      // E14 + E15
-  l.t_b = -m.rod_length * m.k_t * n.cross(e.xi_ba) - m.k_phi * s.torsion * n;     // E14 + E15
+  l.f_a = m.k_t * (e.xi_ab - e.xi_ba);                                         // E13
+  l.f_b = -l.f_a;                                                              // E13
+  l.t_a = m.rod_length * m.k_t * n.cross(e.xi_ab) + m.k_phi * s.torsion * n;   // E14 + E15
+  l.t_b = -m.rod_length * m.k_t * n.cross(e.xi_ba) - m.k_phi * s.torsion * n;  // E14 + E15
   return l;
 }
 

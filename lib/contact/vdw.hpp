@@ -54,7 +54,7 @@ inline ForceAndSlope vdw_force(const ContactModel& m, double h) {
   }
   const double c = m.hamaker / 12.0 * inv_u * inv_u;  // A_H a / (12 (h + z0)^2), a = 1
   ForceAndSlope out;
-  out.force = -c * g;                        // E9
+  out.force = -c * g;                          // E9
   out.slope = c * (2.0 * g * inv_u - k * dg);  // d/dh of E9
   return out;
 }

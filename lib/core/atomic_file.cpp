@@ -67,8 +67,8 @@ void require_writable_folder(const std::string& path) {
   if (!fs::is_directory(dir, ec))
     fail(ErrorKind::Io, "cannot write " + path + ": folder " + dir.string() + " does not exist");
   if (::access(dir.c_str(), W_OK) != 0)
-    fail(ErrorKind::Io, "cannot write " + path + ": folder " + dir.string() + " is not writable (" +
-                            std::strerror(errno) + ")");
+    fail(ErrorKind::Io,
+         "cannot write " + path + ": folder " + dir.string() + " is not writable (" + std::strerror(errno) + ")");
 }
 
 void write_text_atomically(const std::string& path, const std::string& text) {
@@ -99,8 +99,8 @@ void write_text_files_atomically(const std::vector<std::pair<std::string, std::s
       const int e = errno;
       remove_all(std::vector<std::string>(tmps.begin() + static_cast<std::ptrdiff_t>(k), tmps.end()));
       remove_all(done);
-      fail(ErrorKind::Io, "cannot rename " + tmps[k] + " to " + files[k].first + ": " + std::strerror(e) +
-                              " (no output written)");
+      fail(ErrorKind::Io,
+           "cannot rename " + tmps[k] + " to " + files[k].first + ": " + std::strerror(e) + " (no output written)");
     }
     done.push_back(files[k].first);
   }
@@ -116,8 +116,7 @@ std::string read_text_file(const std::string& path) {
 
 bool same_file(const std::string& a, const std::string& b) {
   std::error_code e1, e2;
-  if (fs::weakly_canonical(fs::absolute(a), e1) == fs::weakly_canonical(fs::absolute(b), e2) && !e1 && !e2)
-    return true;
+  if (fs::weakly_canonical(fs::absolute(a), e1) == fs::weakly_canonical(fs::absolute(b), e2) && !e1 && !e2) return true;
   std::error_code e3;
   return fs::exists(a, e3) && fs::exists(b, e3) && fs::equivalent(a, b, e3) && !e3;
 }

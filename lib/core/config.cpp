@@ -61,8 +61,8 @@ RunConfig parse_config(json doc, const std::string& source) {
   c.population = parse_setting<PopulationModel>(doc["population"].get<std::string>(), source);
   c.seed = doc["seed"].get<std::uint64_t>();
   const json& s = doc["system"];
-  c.system = {s["radius"], s["volume_fraction"], s["n0"], s["shear_rate"], s["viscosity"], s["liquid_density"],
-              s["particle_density"]};
+  c.system = {s["radius"],         s["volume_fraction"], s["n0"], s["shear_rate"], s["viscosity"],
+              s["liquid_density"], s["particle_density"]};
   const json& i = doc["interactions"];
   c.interactions.hamaker = i["hamaker"];
   c.interactions.min_approach = i["min_approach"];
@@ -77,12 +77,20 @@ RunConfig parse_config(json doc, const std::string& source) {
   const json& h = doc["hydrodynamics"];
   c.hydro = {h["lubrication_cutoff"], h["lubrication_range"], h["far_field_refresh"], h["far_field_coupling"]};
   const json& m = doc["mc"];
-  c.mc = {m["eps_monomer"], m["eps_other"], m["start_distance_factor"], m["doubling_threshold"],
+  c.mc = {m["eps_monomer"],
+          m["eps_other"],
+          m["start_distance_factor"],
+          m["doubling_threshold"],
           parse_setting<Orientation>(m["orientation"].get<std::string>(), source),
-          parse_setting<KernelKind>(m["kernel"].get<std::string>(), source), m["kernel_coefficient"]};
+          parse_setting<KernelKind>(m["kernel"].get<std::string>(), source),
+          m["kernel_coefficient"]};
   const json& d = doc["dem"];
-  c.dem = {parse_setting<DemModel>(d["model"].get<std::string>(), source), d["integrator"], d["dt_base"], d["n_rot"],
-           d["abs_tol"], d["max_steps"]};
+  c.dem = {parse_setting<DemModel>(d["model"].get<std::string>(), source),
+           d["integrator"],
+           d["dt_base"],
+           d["n_rot"],
+           d["abs_tol"],
+           d["max_steps"]};
   // Cross-key checks the schema cannot express.
   if (c.hydro.lubrication_range <= c.hydro.lubrication_cutoff)
     fail(ErrorKind::Config, source + ": key 'hydrodynamics.lubrication_range': must exceed lubrication_cutoff");

@@ -25,27 +25,27 @@ struct SystemConfig {
 };
 
 struct InteractionConfig {
-  double hamaker;                     // A_H, J
-  double min_approach;                // z0, m
-  double london_wavelength;           // lambda, m
-  std::optional<double> vdw_cutoff;   // gap, m; nullopt = no cut-off
-  double surface_energy;              // gamma_s, J/m^2
-  double youngs_modulus;              // E, Pa
-  double poisson_ratio;               // nu
+  double hamaker;                    // A_H, J
+  double min_approach;               // z0, m
+  double london_wavelength;          // lambda, m
+  std::optional<double> vdw_cutoff;  // gap, m; nullopt = no cut-off
+  double surface_energy;             // gamma_s, J/m^2
+  double youngs_modulus;             // E, Pa
+  double poisson_ratio;              // nu
 };
 
 struct SpringConfig {
-  double k_t;          // N/m
-  double k_phi;        // N m/rad
-  double xi_max;       // m
-  double phi_max;      // rad
-  YieldRule yield;     // "reanchor" | "cap"
+  double k_t;       // N/m
+  double k_phi;     // N m/rad
+  double xi_max;    // m
+  double phi_max;   // rad
+  YieldRule yield;  // "reanchor" | "cap"
 };
 
 struct HydroConfig {
-  double lubrication_cutoff;  // delta, m
-  double lubrication_range;   // m
-  double far_field_refresh;   // fraction
+  double lubrication_cutoff;       // delta, m
+  double lubrication_range;        // m
+  double far_field_refresh;        // fraction
   std::string far_field_coupling;  // "exact" | "reused" (docs/hydro.md "Two aggregates")
 };
 
@@ -54,9 +54,9 @@ struct McConfig {
   double eps_other;
   double start_distance_factor;
   double doubling_threshold;
-  Orientation orientation;   // "keep" | "random"
-  KernelKind kernel;         // "encounter" | "constant" | "sum" | "product"
-  double kernel_coefficient; // m^3/s
+  Orientation orientation;    // "keep" | "random"
+  KernelKind kernel;          // "encounter" | "constant" | "sum" | "product"
+  double kernel_coefficient;  // m^3/s
 };
 
 struct DemConfig {
@@ -64,7 +64,7 @@ struct DemConfig {
   std::string integrator;  // "implicit" | "explicit-paper"
   double dt_base;          // s
   double n_rot;
-  double abs_tol;         // local error tolerance, units of a (rad for rotations)
+  double abs_tol;  // local error tolerance, units of a (rad for rotations)
   std::int64_t max_steps;
 };
 

@@ -20,7 +20,6 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& sourc
 // Checked conversion of a JSON number to an int64: Error(kind) "source: key 'key': ..."
 // unless it is an integral value representable as int64 (no undefined behaviour for
 // 1e30 or NaN).
-std::int64_t json_to_int64(const nlohmann::json& v, const std::string& source, const std::string& key,
-                           ErrorKind kind);
+std::int64_t json_to_int64(const nlohmann::json& v, const std::string& source, const std::string& key, ErrorKind kind);
 
 }  // namespace shearagg

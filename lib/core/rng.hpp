@@ -12,9 +12,9 @@
 namespace shearagg {
 
 enum class StreamPurpose : std::uint64_t {
-  Schedule = 1,     // mc-schedule: waiting time, pair, offset (E4-E7)
-  Orientation = 2,  // random initial rotation of the aggregates (optional)
-  Encounter = 3,    // anything stochastic inside one encounter
+  Schedule = 1,                  // mc-schedule: waiting time, pair, offset (E4-E7)
+  Orientation = 2,               // random initial rotation of the aggregates (optional)
+  Encounter = 3,                 // anything stochastic inside one encounter
   BootstrapAggregates = 1001,    // fit-fractal: resampling aggregates
   BootstrapRealizations = 1002,  // fit-fractal: resampling realizations
   Test = 99,

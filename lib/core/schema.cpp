@@ -40,7 +40,8 @@ void check(json& v, const json& schema, const std::string& key, const std::strin
   if (schema.contains("type")) {
     const json& types = schema["type"];
     bool ok = false;
-    if (types.is_string()) ok = has_type(v, types.get<std::string>());
+    if (types.is_string())
+      ok = has_type(v, types.get<std::string>());
     else
       for (const auto& t : types) ok = ok || has_type(v, t.get<std::string>());
     if (!ok) err("expected " + type_list(types) + ", got " + v.dump());
@@ -83,8 +84,8 @@ void check(json& v, const json& schema, const std::string& key, const std::strin
     if (schema.contains("required"))
       for (const auto& r : schema["required"])
         if (!v.contains(r.get<std::string>()))
-          fail(ErrorKind::Config, source + ": missing required key '" + (key.empty() ? "" : key + ".") +
-                                      r.get<std::string>() + "'");
+          fail(ErrorKind::Config,
+               source + ": missing required key '" + (key.empty() ? "" : key + ".") + r.get<std::string>() + "'");
     for (auto p = props.begin(); p != props.end(); ++p) {
       const std::string sub = key.empty() ? p.key() : key + "." + p.key();
       if (!v.contains(p.key())) {

@@ -46,9 +46,9 @@ template <>
 struct SettingNames<KernelKind> {
   static constexpr const char* key = "mc.kernel";
   static constexpr std::array<std::pair<KernelKind, const char*>, 4> names{{{KernelKind::Encounter, "encounter"},
-                                                                             {KernelKind::Constant, "constant"},
-                                                                             {KernelKind::Sum, "sum"},
-                                                                             {KernelKind::Product, "product"}}};
+                                                                            {KernelKind::Constant, "constant"},
+                                                                            {KernelKind::Sum, "sum"},
+                                                                            {KernelKind::Product, "product"}}};
 };
 template <>
 struct SettingNames<Orientation> {
@@ -94,7 +94,8 @@ std::string setting_names_list() {
 template <class E>
 E parse_setting(const std::string& name, const std::string& source, const std::string& key = SettingNames<E>::key) {
   if (const auto v = setting_from_name<E>(name)) return *v;
-  fail(ErrorKind::Config, source + ": key '" + key + "': must be " + setting_names_list<E>() + ", got \"" + name + "\"");
+  fail(ErrorKind::Config,
+       source + ": key '" + key + "': must be " + setting_names_list<E>() + ", got \"" + name + "\"");
 }
 
 }  // namespace shearagg

@@ -27,9 +27,9 @@ struct Units {
   double velocity() const { return length / time; }
   double torque() const { return force * length; }
   double energy() const { return force * length; }
-  double stiffness() const { return force / length; }          // N/m
+  double stiffness() const { return force / length; }            // N/m
   double torsional_stiffness() const { return force * length; }  // N m / rad
-  double surface_energy() const { return force / length; }     // J/m^2 = N/m
+  double surface_energy() const { return force / length; }       // J/m^2 = N/m
   double pressure() const { return force / (length * length); }  // Pa
   double volume() const { return length * length * length; }
   double frequency() const { return 1.0 / time; }

@@ -20,8 +20,8 @@ void stick(EncounterSystem& sys, const Vec3& shift, bool springs) {
         sys.bonds.push_back(new_bond(sys.x, p, q, springs));
 }
 
-EncounterResult make_result(const EncounterSystem& sys, const Event& ev, const RunConfig& cfg,
-                            const std::string& model, double time) {
+EncounterResult make_result(const EncounterSystem& sys, const Event& ev, const RunConfig& cfg, const std::string& model,
+                            double time) {
   return make_encounter_result(sys, ev, cfg, model, "none", time, 1);
 }
 

@@ -88,7 +88,8 @@ std::vector<Aggregate> split_components(const EncounterSystem& sys, std::string*
   std::vector<int> parent(static_cast<size_t>(n));
   std::iota(parent.begin(), parent.end(), 0);
   auto root = [&](int a) {
-    while (parent[static_cast<size_t>(a)] != a) a = parent[static_cast<size_t>(a)] = parent[static_cast<size_t>(parent[static_cast<size_t>(a)])];
+    while (parent[static_cast<size_t>(a)] != a)
+      a = parent[static_cast<size_t>(a)] = parent[static_cast<size_t>(parent[static_cast<size_t>(a)])];
     return a;
   };
   for (const auto& b : sys.bonds) parent[static_cast<size_t>(root(b.p))] = root(b.q);
@@ -127,17 +128,20 @@ std::vector<Aggregate> split_components(const EncounterSystem& sys, std::string*
     const auto& o = origin[c];
     const bool all_i = std::all_of(o.begin(), o.end(), [](int v) { return v == 0; });
     const bool all_j = std::all_of(o.begin(), o.end(), [](int v) { return v == 1; });
-    if (all_i && static_cast<int>(o.size()) == sys.n_i) out[c].id = sys.id_i;
-    else if (all_j && static_cast<int>(o.size()) == sys.n_j) out[c].id = sys.id_j;
-    else out[c].id = -1;
+    if (all_i && static_cast<int>(o.size()) == sys.n_i)
+      out[c].id = sys.id_i;
+    else if (all_j && static_cast<int>(o.size()) == sys.n_j)
+      out[c].id = sys.id_j;
+    else
+      out[c].id = -1;
   }
   if (outcome) *outcome = oc;
   return out;
 }
 
 EncounterResult make_encounter_result(const EncounterSystem& sys, const Event& ev, const RunConfig& cfg,
-                                      const std::string& model, const std::string& integrator,
-                                      double simulated_time, std::int64_t steps) {
+                                      const std::string& model, const std::string& integrator, double simulated_time,
+                                      std::int64_t steps) {
   EncounterResult r;
   r.event_index = ev.event_index;
   r.input_i = ev.id_i;

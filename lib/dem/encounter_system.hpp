@@ -11,9 +11,9 @@
 namespace shearagg::dem {
 
 struct EncounterSystem {
-  std::vector<Vec3> x;       // particle centres (internal units)
-  std::vector<int> origin;   // 0: from aggregate i, 1: from aggregate j
-  std::vector<Bond> bonds;   // contacts, global particle indices (p < q)
+  std::vector<Vec3> x;      // particle centres (internal units)
+  std::vector<int> origin;  // 0: from aggregate i, 1: from aggregate j
+  std::vector<Bond> bonds;  // contacts, global particle indices (p < q)
   std::int64_t id_i = -1, id_j = -1;
   int n_i = 0, n_j = 0;
   int size() const { return static_cast<int>(x.size()); }
@@ -35,8 +35,8 @@ std::vector<Aggregate> split_components(const EncounterSystem& sys, std::string*
 // digests), the run's (configuration digest, population, scales, viscosity), the model
 // and integrator names, the simulated time (internal) and the step count.
 EncounterResult make_encounter_result(const EncounterSystem& sys, const Event& ev, const RunConfig& cfg,
-                                      const std::string& model, const std::string& integrator,
-                                      double simulated_time, std::int64_t steps);
+                                      const std::string& model, const std::string& integrator, double simulated_time,
+                                      std::int64_t steps);
 
 // A fresh bond between global particles p and q (population B: rods pointing at
 // the partner, torsion 0; docs/model.md 4.3).

@@ -35,8 +35,8 @@ double crossing_fraction(const contact::ForceField& ff, const contact::ContactSe
   return frac;
 }
 
-double approach_fraction(const contact::ContactSet& contacts, const std::vector<Vec3>& x0,
-                         const std::vector<Vec3>& x1, double fraction, double event_tol) {
+double approach_fraction(const contact::ContactSet& contacts, const std::vector<Vec3>& x0, const std::vector<Vec3>& x1,
+                         double fraction, double event_tol) {
   const int n = static_cast<int>(x0.size());
   double frac = 1.0;
   for (int a = 0; a < n; ++a)

@@ -20,7 +20,7 @@ double crossing_fraction(const contact::ForceField& ff, const contact::ContactSe
 
 // Approach resolution: largest fraction of the move for which no pair not in contact
 // within 1 a closes by more than `fraction` of its gap plus `event_tol`.
-double approach_fraction(const contact::ContactSet& contacts, const std::vector<Vec3>& x0,
-                         const std::vector<Vec3>& x1, double fraction, double event_tol);
+double approach_fraction(const contact::ContactSet& contacts, const std::vector<Vec3>& x0, const std::vector<Vec3>& x1,
+                         double fraction, double event_tol);
 
 }  // namespace shearagg::dem

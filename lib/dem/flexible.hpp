@@ -24,8 +24,7 @@ namespace shearagg::dem {
 // Positions, contact graph (with spring states), hydrodynamics and counters of one
 // encounter. An integrator proposes moves; accept() is the only way the state advances.
 struct FlexibleState {
-  FlexibleState(EncounterSystem& sys, const RunConfig& cfg, const DemSettings& s, TrajectoryWriter* traj,
-                double t0);
+  FlexibleState(EncounterSystem& sys, const RunConfig& cfg, const DemSettings& s, TrajectoryWriter* traj, double t0);
 
   // Commits a move: positions x -> xn, rods turned by theta (population B), the contact
   // state updated (E12 hysteresis, spring yield), time advanced by dt; a runaway overlap

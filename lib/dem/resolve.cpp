@@ -51,8 +51,12 @@ EncounterResult resolve_encounter(const Population& pop, const Event& ev, const 
   }
   EncounterResult r;
   switch (model) {
-    case DemModel::Ballistic: r = resolve_ballistic(std::move(sys), ev, cfg); break;
-    case DemModel::Merge: r = resolve_merge(std::move(sys), ev, cfg); break;
+    case DemModel::Ballistic:
+      r = resolve_ballistic(std::move(sys), ev, cfg);
+      break;
+    case DemModel::Merge:
+      r = resolve_merge(std::move(sys), ev, cfg);
+      break;
     case DemModel::Stokesian: {
       bool capped = false;
       const double duration = opt.duration >= 0 ? opt.duration : capped_encounter_duration(ev, cfg.dem.n_rot, &capped);

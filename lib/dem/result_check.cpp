@@ -56,15 +56,15 @@ void check_event_belongs(const Population& pop, const Event& ev, const RunConfig
     fail(ErrorKind::Mismatch, event_path + ": " + item + ": " + what);
   };
   if (ev.config_digest != cfg.digest)
-    mismatch("config_digest", "drawn with another configuration (" + ev.config_digest + ", the configuration is " +
-                                  cfg.digest + ")");
+    mismatch("config_digest",
+             "drawn with another configuration (" + ev.config_digest + ", the configuration is " + cfg.digest + ")");
   if (ev.event_index != pop.next_event)
     mismatch("event_index", "event " + std::to_string(ev.event_index) + " is not the next event " +
                                 std::to_string(pop.next_event) + " of " + snapshot_path);
   const std::string sd = population_digest(pop);
   if (ev.snapshot_digest != sd)
-    mismatch("snapshot_digest", "not drawn from " + snapshot_path + " (" + ev.snapshot_digest + ", the snapshot is " +
-                                    sd + ")");
+    mismatch("snapshot_digest",
+             "not drawn from " + snapshot_path + " (" + ev.snapshot_digest + ", the snapshot is " + sd + ")");
 }
 
 void check_result_belongs(const Population& pop, const Event& ev, const EncounterResult& res, const RunConfig& cfg,
@@ -74,13 +74,15 @@ void check_result_belongs(const Population& pop, const Event& ev, const Encounte
   };
   // Belonging: the digests of the three inputs it was made from.
   if (res.config_digest != cfg.digest)
-    mismatch("@config_digest", "made with another configuration (" + res.config_digest + ", the configuration is " +
-                                   cfg.digest + ")");
+    mismatch("@config_digest",
+             "made with another configuration (" + res.config_digest + ", the configuration is " + cfg.digest + ")");
   if (res.event_digest != ev.digest)
-    mismatch("@event_digest", "made from another event file (" + res.event_digest + ", the event is " + ev.digest + ")");
+    mismatch("@event_digest",
+             "made from another event file (" + res.event_digest + ", the event is " + ev.digest + ")");
   const std::string sd = population_digest(pop);
   if (res.snapshot_digest != sd || res.snapshot_digest != ev.snapshot_digest)
-    mismatch("@snapshot_digest", "made from another snapshot (" + res.snapshot_digest + ", the snapshot is " + sd + ")");
+    mismatch("@snapshot_digest",
+             "made from another snapshot (" + res.snapshot_digest + ", the snapshot is " + sd + ")");
   const Units u = cfg.units();
   if (!same_scale(res.units.length, u.length))
     mismatch("@radius", num(res.units.length) + " m, the configuration has " + num(u.length) + " m");
@@ -147,22 +149,25 @@ void check_result_belongs(const Population& pop, const Event& ev, const Encounte
                                                " a: not a contact (at most " + num(bounds.max_bond_gap) + " a)");
     }
     if (!connected(a))
-      mismatch("/aggregates/bond_pairs",
-               "aggregate " + std::to_string(k) + " is not connected by its bonds (an aggregate is one contact cluster)");
+      mismatch("/aggregates/bond_pairs", "aggregate " + std::to_string(k) +
+                                             " is not connected by its bonds (an aggregate is one contact cluster)");
   }
   // The outcome the aggregates imply.
   std::string implied;
-  if (res.aggregates.size() == 1) implied = "aggregation";
-  else if (res.aggregates.size() == 2) implied = (kept_i && kept_j) ? "miss" : "exchange";
-  else implied = "split";
+  if (res.aggregates.size() == 1)
+    implied = "aggregation";
+  else if (res.aggregates.size() == 2)
+    implied = (kept_i && kept_j) ? "miss" : "exchange";
+  else
+    implied = "split";
   if (implied == "exchange" && (kept_i || kept_j))
     mismatch("/aggregates/id", "of two returned aggregates one keeps an input's id and the other does not");
   if (res.outcome != implied)
     mismatch("@outcome", "'" + res.outcome + "', but the " + std::to_string(res.aggregates.size()) +
                              " aggregates it returns make it '" + implied + "'");
   if (implied == "aggregation" && res.aggregates[0].id != -1)
-    mismatch("/aggregates/id", "the aggregate of an aggregation is new (id -1), got " +
-                                   std::to_string(res.aggregates[0].id));
+    mismatch("/aggregates/id",
+             "the aggregate of an aggregation is new (id -1), got " + std::to_string(res.aggregates[0].id));
 }
 
 }  // namespace shearagg::dem

@@ -70,8 +70,9 @@ class RigidEngine {
         traj_(traj),
         n_(sys.size()) {
     if (!model_.springs)
-      fail(ErrorKind::Usage, "dem.integrator 'rigid' treats bonded clusters as rigid bodies, which needs population "
-                             "B's springs (population A's contacts roll and slide freely): use 'implicit'");
+      fail(ErrorKind::Usage,
+           "dem.integrator 'rigid' treats bonded clusters as rigid bodies, which needs population "
+           "B's springs (population A's contacts roll and slide freely): use 'implicit'");
     contact::add_bonds(contacts_, sys.bonds, 0, model_);
     event_tol_ = s_.event_tol > 0 ? s_.event_tol : 0.1 * model_.z0;
     set_bodies(sys.x);
@@ -87,7 +88,8 @@ class RigidEngine {
     monitor(positions());
     while (handover_.empty() && t_ < duration * (1 - 1e-14)) {
       if (rep_.steps + rep_.rejected >= s_.max_steps)
-        fail(ErrorKind::Numerical, "rigid clusters: more than dem.max_steps = " + std::to_string(s_.max_steps) + " steps");
+        fail(ErrorKind::Numerical,
+             "rigid clusters: more than dem.max_steps = " + std::to_string(s_.max_steps) + " steps");
       if (h < s_.dt_min) fail(ErrorKind::Numerical, "rigid clusters: time step collapsed to " + std::to_string(h));
       h = step(std::min(h, duration - t_));
       if (!handover_.empty()) break;
@@ -228,7 +230,8 @@ class RigidEngine {
     VecX b;
     hydro_.evaluate(X, Q, 1.0, A, b);
     const Eigen::LLT<MatX> llt(A);
-    if (llt.info() != Eigen::Success) fail(ErrorKind::Numerical, "rigid clusters: body resistance not positive definite");
+    if (llt.info() != Eigen::Success)
+      fail(ErrorKind::Numerical, "rigid clusters: body resistance not positive definite");
     const VecX dV = llt.solve(Fc + b);
     if (!dV.allFinite()) fail(ErrorKind::Numerical, "rigid clusters: non-finite body velocity");
     if (keep) dV_last_ = dV;
@@ -250,8 +253,7 @@ class RigidEngine {
     const int G = static_cast<int>(groups_.size());
     VecX k[7];
     if (!k1_valid_) {
-      if (!rhs(y_, k1_, true))
-        overlapping();
+      if (!rhs(y_, k1_, true)) overlapping();
       k1_valid_ = true;
     }
     k[0] = k1_;
@@ -289,7 +291,8 @@ class RigidEngine {
     }
     if (frac_event < 1) return reject(h * std::max(0.02, 0.98 * frac_event), RejectCause::ContactEvent);
     if (frac_approach < 1) return reject(h * std::max(0.05, 0.95 * frac_approach), RejectCause::Gap);
-    if (!(e <= 1.0)) return reject(h * std::max(0.2, 0.9 * std::pow(std::max(e, 1e-300), -0.2)), RejectCause::Translation);
+    if (!(e <= 1.0))
+      return reject(h * std::max(0.2, 0.9 * std::pow(std::max(e, 1e-300), -0.2)), RejectCause::Translation);
     // Accept.
     y_ = y5;
     for (int g = 0; g < G; ++g) y_.segment<4>(7 * g + 3).normalize();
@@ -535,8 +538,8 @@ class RigidEngine {
 
 }  // namespace
 
-RigidRun simulate_rigid(EncounterSystem& sys, double t0, double duration, const RunConfig& cfg,
-                        const DemSettings& s, TrajectoryWriter* traj) {
+RigidRun simulate_rigid(EncounterSystem& sys, double t0, double duration, const RunConfig& cfg, const DemSettings& s,
+                        TrajectoryWriter* traj) {
   RigidEngine e(sys, cfg, s, traj, t0);
   return e.run(duration);
 }

@@ -37,14 +37,14 @@ namespace shearagg::dem {
 
 struct RigidRun {
   DemReport report;
-  double stopped_at = -1;     // internal time of the hand-over to the flexible integrator; -1: none
-  std::string reason;         // why it was handed over
+  double stopped_at = -1;  // internal time of the hand-over to the flexible integrator; -1: none
+  std::string reason;      // why it was handed over
 };
 
 // Simulates from internal time t0 to `duration` or to the hand-over; updates sys
 // (positions, bonds with spring states) in place. Error(Usage) for a population
 // without springs.
-RigidRun simulate_rigid(EncounterSystem& sys, double t0, double duration, const RunConfig& cfg,
-                        const DemSettings& s, TrajectoryWriter* traj);
+RigidRun simulate_rigid(EncounterSystem& sys, double t0, double duration, const RunConfig& cfg, const DemSettings& s,
+                        TrajectoryWriter* traj);
 
 }  // namespace shearagg::dem

@@ -37,15 +37,14 @@ struct RosenbrockTableau {
   double gamma = 0;
   std::vector<std::vector<double>> a, c;  // strictly lower triangular (row i: j < i)
   std::vector<double> m, e;
-  int embedded_order = 0;                 // order of the embedded solution: error ~ h^(q+1)
+  int embedded_order = 0;  // order of the embedded solution: error ~ h^(q+1)
 
   // From the classical coefficients (Hairer & Wanner, IV.7): alpha strictly lower
   // triangular, Gamma lower triangular with gamma on the diagonal, weights b and the
   // embedded weights bhat: a = alpha Gamma^-1 gamma, c = -(Gamma^-1 gamma) off the
   // diagonal, m = b Gamma^-1 gamma, e = (b - bhat) Gamma^-1 gamma.
-  static RosenbrockTableau from_classical(std::string name, const Eigen::MatrixXd& alpha,
-                                          const Eigen::MatrixXd& Gamma, const Eigen::VectorXd& b,
-                                          const Eigen::VectorXd& bhat, int embedded_order);
+  static RosenbrockTableau from_classical(std::string name, const Eigen::MatrixXd& alpha, const Eigen::MatrixXd& Gamma,
+                                          const Eigen::VectorXd& b, const Eigen::VectorXd& bhat, int embedded_order);
 };
 
 const RosenbrockTableau& ros2_tableau();

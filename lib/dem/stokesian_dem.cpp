@@ -7,8 +7,8 @@
 
 #include "core/error.hpp"
 #include "dem/flexible.hpp"
-#include "dem/rosenbrock_w.hpp"
 #include "dem/rigid_clusters.hpp"
+#include "dem/rosenbrock_w.hpp"
 #include "dem/trajectory.hpp"
 
 namespace shearagg::dem {
@@ -35,28 +35,30 @@ DemSettings DemSettings::from_config(const RunConfig& cfg) {
 }
 
 nlohmann::json DemReport::to_json() const {
-  nlohmann::json j = {{"steps", steps},
-          {"rejected_steps", rejected},
-          {"contacts_formed", contacts_formed},
-          {"contacts_broken", contacts_broken},
-          {"spring_yields", yields},
-          {"min_gap_over_radius", min_gap_seen},
-          {"far_field_builds", far_field_builds},
-          {"far_field_rotations", far_field_rotations},
-          {"accepted_limited_by", {{"translation", limited_by[0]}, {"rotation", limited_by[1]}, {"gap", limited_by[2]}}},
-          {"rejected_by",
-           {{"translation", rejected_by[0]}, {"rotation", rejected_by[1]}, {"gap", rejected_by[2]},
-            {"stage_overlap", rejected_by[3]}, {"contact_event", rejected_by[4]}}},
-          {"steps_in_run_in", steps_in_run_in},
-          {"steps_after_yield", steps_after_yield},
-          {"wall_seconds", wall_seconds}};
+  nlohmann::json j = {
+      {"steps", steps},
+      {"rejected_steps", rejected},
+      {"contacts_formed", contacts_formed},
+      {"contacts_broken", contacts_broken},
+      {"spring_yields", yields},
+      {"min_gap_over_radius", min_gap_seen},
+      {"far_field_builds", far_field_builds},
+      {"far_field_rotations", far_field_rotations},
+      {"accepted_limited_by", {{"translation", limited_by[0]}, {"rotation", limited_by[1]}, {"gap", limited_by[2]}}},
+      {"rejected_by",
+       {{"translation", rejected_by[0]},
+        {"rotation", rejected_by[1]},
+        {"gap", rejected_by[2]},
+        {"stage_overlap", rejected_by[3]},
+        {"contact_event", rejected_by[4]}}},
+      {"steps_in_run_in", steps_in_run_in},
+      {"steps_after_yield", steps_after_yield},
+      {"wall_seconds", wall_seconds}};
   if (rigid_used)
-    j["rigid_clusters"] = {{"max_load_over_yield", rigid_max_load_ratio},
-                           {"body_far_field_inversions", rigid_body_builds},
-                           {"handovers_to_flexible", rigid_handovers},
-                           {"reshapes", rigid_reshapes},
-                           {"flexible_time", rigid_flexible_time},
-                           {"last_handover_reason", rigid_handover_reason}};
+    j["rigid_clusters"] = {
+        {"max_load_over_yield", rigid_max_load_ratio}, {"body_far_field_inversions", rigid_body_builds},
+        {"handovers_to_flexible", rigid_handovers},    {"reshapes", rigid_reshapes},
+        {"flexible_time", rigid_flexible_time},        {"last_handover_reason", rigid_handover_reason}};
   return j;
 }
 
@@ -179,7 +181,8 @@ EncounterResult simulate_single(const Population& pop, std::int64_t id, double d
   ev.id_i = id;
   ev.id_j = -1;
   ev.units = pop.units;
-  EncounterResult r = make_encounter_result(sys, ev, cfg, "stokesian-single", s.integrator, rep.simulated_time, rep.steps);
+  EncounterResult r =
+      make_encounter_result(sys, ev, cfg, "stokesian-single", s.integrator, rep.simulated_time, rep.steps);
   r.outcome = r.aggregates.size() == 1 ? "miss" : "split";
   r.diagnostics = rep.to_json();
   r.viscosity = pop.viscosity;

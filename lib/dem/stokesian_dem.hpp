@@ -32,17 +32,17 @@ struct DemSettings {
   // "implicit" | "explicit-paper" | "implicit-ros34pw2" | "rigid" (the last two development
   // only, not configuration values yet: rosenbrock_w.hpp, rigid_clusters.hpp and
   // docs/dem.md "Third-order W-method", "Rigid clusters (in development)")
-  std::string integrator;               // dem.integrator
-  double dt_base = 0;                   // dem.dt_base: E19 base step dt_b (internal)
-  double tol = 0;                       // dem.abs_tol: local error tolerance, units of a (rad for rotations)
-  std::int64_t max_steps = 0;           // dem.max_steps
+  std::string integrator;      // dem.integrator
+  double dt_base = 0;          // dem.dt_base: E19 base step dt_b (internal)
+  double tol = 0;              // dem.abs_tol: local error tolerance, units of a (rad for rotations)
+  std::int64_t max_steps = 0;  // dem.max_steps
   // Fixed method constants (not configuration values; docs/dem.md "The implicit integrator").
-  double gap_rtol = 0.1;                // relative tolerance on the normal gap of close pairs
-  double approach_fraction = 0.3;       // a pair not in contact closes at most this fraction of its gap per step
-  double event_tol = 0.0;               // overshoot allowed past a switch gap (units of a); 0 -> 0.1 z0
-  double dt_max = 0.25;                 // largest implicit step (1/gammadot)
-  double dt_min = 1e-13;                // step-size floor: below it the run stops (numerical failure)
-  double min_gap = -0.02;               // sanity bound on the gap of any pair (units of a): runaway overlap
+  double gap_rtol = 0.1;           // relative tolerance on the normal gap of close pairs
+  double approach_fraction = 0.3;  // a pair not in contact closes at most this fraction of its gap per step
+  double event_tol = 0.0;          // overshoot allowed past a switch gap (units of a); 0 -> 0.1 z0
+  double dt_max = 0.25;            // largest implicit step (1/gammadot)
+  double dt_min = 1e-13;           // step-size floor: below it the run stops (numerical failure)
+  double min_gap = -0.02;          // sanity bound on the gap of any pair (units of a): runaway overlap
   // Implicit integrator (docs/dem.md "Restructuring events"): the local error tolerance
   // is multiplied by yield_tol_factor within 0.05/gammadot after a spring yield, and by
   // run_in_tol_factor while a pair not in contact is closer than 0.05 a (a contact
@@ -55,10 +55,10 @@ struct DemSettings {
   double rigid_reshape_tol = 0.005;
   // Output and diagnostics (set by the caller, e.g. dem-encounter's options).
   bool quiet = true;
-  double progress_seconds = 2.0;        // stderr progress interval (wall time)
-  std::string trajectory_path;          // .xyz or .xdmf/.h5 (dem/trajectory.hpp) if not empty
-  int trajectory_stride = 100;          // steps between frames
-  std::string failure_dump_path;        // JSON dump of the last state on numerical failure
+  double progress_seconds = 2.0;  // stderr progress interval (wall time)
+  std::string trajectory_path;    // .xyz or .xdmf/.h5 (dem/trajectory.hpp) if not empty
+  int trajectory_stride = 100;    // steps between frames
+  std::string failure_dump_path;  // JSON dump of the last state on numerical failure
 
  private:
   DemSettings() = default;

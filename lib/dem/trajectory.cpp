@@ -51,11 +51,20 @@ std::string xml_escape(const std::string& s) {
   std::string r;
   for (char c : s) {
     switch (c) {
-      case '&': r += "&amp;"; break;
-      case '<': r += "&lt;"; break;
-      case '>': r += "&gt;"; break;
-      case '"': r += "&quot;"; break;
-      default: r += c;
+      case '&':
+        r += "&amp;";
+        break;
+      case '<':
+        r += "&lt;";
+        break;
+      case '>':
+        r += "&gt;";
+        break;
+      case '"':
+        r += "&quot;";
+        break;
+      default:
+        r += c;
     }
   }
   return r;
@@ -189,8 +198,8 @@ std::string TrajectoryWriter::xdmf_text(const std::string& h5_name) const {
   const std::size_t n = origin_.size(), nf = time_.size();
   const std::string file = xml_escape(h5_name), N = std::to_string(n);
   auto item = [&](const std::string& dims, const char* type, const std::string& dataset) {
-    return "<DataItem Dimensions=\"" + dims + "\" NumberType=\"" + type + "\" Precision=\"8\" Format=\"HDF\">" +
-           file + ":" + dataset + "</DataItem>";
+    return "<DataItem Dimensions=\"" + dims + "\" NumberType=\"" + type + "\" Precision=\"8\" Format=\"HDF\">" + file +
+           ":" + dataset + "</DataItem>";
   };
   auto attribute = [&](const char* name, const char* kind, const std::string& dims, const char* type,
                        const std::string& dataset) {

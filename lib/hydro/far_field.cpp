@@ -57,7 +57,7 @@ BlockScalars resistance_block_scalars(const PairScalars& s, int w, double a, dou
 PairScalars extract_pair_scalars(const Eigen::Matrix<double, 22, 22>& R, double mu) {
   const double nA = 6 * M_PI * mu, nB = 4 * M_PI * mu, nC = 8 * M_PI * mu, nM = (20.0 / 3.0) * M_PI * mu;
   Eigen::Matrix3d Dg = Eigen::Vector3d(2.0 / 3, -1.0 / 3, -1.0 / 3).asDiagonal();  // G . e_x, d = e_x
-  Eigen::Matrix3d Dm = Eigen::Vector3d(1.0, -0.5, -0.5).asDiagonal();             // eigentensor of d0
+  Eigen::Matrix3d Dm = Eigen::Vector3d(1.0, -0.5, -0.5).asDiagonal();              // eigentensor of d0
   Eigen::Matrix3d Exy = Eigen::Matrix3d::Zero(), Eyz = Eigen::Matrix3d::Zero();
   Exy(0, 1) = Exy(1, 0) = 1;
   Eyz(1, 2) = Eyz(2, 1) = 1;
@@ -90,8 +90,8 @@ PairScalars two_body_far_field_resistance(double s) {
   const BlockScalars cs = mobility_pair_scalars(s * a, a, mu);
   M.block<11, 11>(0, 0) = self;
   M.block<11, 11>(11, 11) = self;
-  M.block<11, 11>(0, 11) = pair_block(cs, d, false);     // response at 1, source 2: d = 1 -> 2
-  M.block<11, 11>(11, 0) = pair_block(cs, -d, false);    // response at 2, source 1
+  M.block<11, 11>(0, 11) = pair_block(cs, d, false);   // response at 1, source 2: d = 1 -> 2
+  M.block<11, 11>(11, 0) = pair_block(cs, -d, false);  // response at 2, source 1
   const Eigen::Matrix<double, 22, 22> R = M.llt().solve(Eigen::Matrix<double, 22, 22>::Identity());
   return extract_pair_scalars(R, mu);
 }
@@ -113,8 +113,8 @@ struct LubricationTable {
     for (int i = 0; i < n; ++i) {
       const double u = u_min + i * du;
       f[i] = lubrication_scalars(2.0 + std::exp(u));
-      df[i] = (lubrication_scalars(2.0 + std::exp(u + eps)) - lubrication_scalars(2.0 + std::exp(u - eps))) *
-              (0.5 / eps);
+      df[i] =
+          (lubrication_scalars(2.0 + std::exp(u + eps)) - lubrication_scalars(2.0 + std::exp(u - eps))) * (0.5 / eps);
     }
   }
 };
@@ -167,8 +167,8 @@ Eigen::MatrixXd grand_mobility(const std::vector<Eigen::Vector3d>& y, double a, 
   return M;
 }
 
-Eigen::MatrixXd cross_mobility(const std::vector<Eigen::Vector3d>& y0, const std::vector<Eigen::Vector3d>& y1,
-                               double a, double mu) {
+Eigen::MatrixXd cross_mobility(const std::vector<Eigen::Vector3d>& y0, const std::vector<Eigen::Vector3d>& y1, double a,
+                               double mu) {
   const int n0 = static_cast<int>(y0.size()), n1 = static_cast<int>(y1.size());
   Eigen::MatrixXd M(11 * n0, 11 * n1);
   for (int k = 0; k < n0; ++k)

@@ -35,7 +35,8 @@ Eigen::Vector3d vec3(const Src& src, const json& j, const std::string& key) {
   return v;
 }
 
-std::vector<Eigen::Vector3d> vec3_list(const Src& src, const json& in, const std::string& key, size_t n, bool required) {
+std::vector<Eigen::Vector3d> vec3_list(const Src& src, const json& in, const std::string& key, size_t n,
+                                       bool required) {
   std::vector<Eigen::Vector3d> out;
   if (!in.contains(key)) {
     if (required) src.err(key, "missing");
@@ -67,8 +68,7 @@ json run_probe(const json& in, const std::string& source) {
   for (auto it = in.begin(); it != in.end(); ++it) {
     bool ok = false;
     for (const char* k : known) ok = ok || it.key() == k;
-    if (!ok)
-      src.err(it.key(), "unknown key (known: positions, groups, forces, torques, shear_rate, params)");
+    if (!ok) src.err(it.key(), "unknown key (known: positions, groups, forces, torques, shear_rate, params)");
   }
   const auto x = vec3_list(src, in, "positions", 0, true);
   const size_t n = x.size();
@@ -83,15 +83,22 @@ json run_probe(const json& in, const std::string& source) {
     for (auto it = jp.begin(); it != jp.end(); ++it) {
       const std::string key = "params." + it.key();
       const double v = finite_number(src, it.value(), key);
-      if (it.key() == "radius") p.radius = v;
-      else if (it.key() == "viscosity") p.viscosity = v;
-      else if (it.key() == "lubrication_cutoff") p.lubrication_cutoff = v;
-      else if (it.key() == "lubrication_full_gap") p.lubrication_full_gap = v;
-      else if (it.key() == "lubrication_range") p.lubrication_range = v;
-      else if (it.key() == "min_gap") p.min_gap = v;
+      if (it.key() == "radius")
+        p.radius = v;
+      else if (it.key() == "viscosity")
+        p.viscosity = v;
+      else if (it.key() == "lubrication_cutoff")
+        p.lubrication_cutoff = v;
+      else if (it.key() == "lubrication_full_gap")
+        p.lubrication_full_gap = v;
+      else if (it.key() == "lubrication_range")
+        p.lubrication_range = v;
+      else if (it.key() == "min_gap")
+        p.min_gap = v;
       else
-        src.err(key, "unknown key (known: radius, viscosity, lubrication_cutoff, lubrication_full_gap, "
-                     "lubrication_range, min_gap)");
+        src.err(key,
+                "unknown key (known: radius, viscosity, lubrication_cutoff, lubrication_full_gap, "
+                "lubrication_range, min_gap)");
     }
   }
   std::vector<std::vector<int>> groups;

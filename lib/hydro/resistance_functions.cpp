@@ -33,8 +33,8 @@ namespace shearagg::hydro {
 
 namespace {
 
-constexpr int K = 100;     // series order of the JO/J92 recurrences (max p + q); docs/hydro.md
-constexpr int Kxc = 200;   // order of the (cheap, O(K^3)) X^C reflection series
+constexpr int K = 100;    // series order of the JO/J92 recurrences (max p + q); docs/hydro.md
+constexpr int Kxc = 200;  // order of the (cheap, O(K^3)) X^C reflection series
 
 const char* kNames[kFamilies] = {"XA", "YA", "YB", "XC", "YC", "XG", "YG", "YH", "XM", "YM", "ZM"};
 
@@ -90,9 +90,15 @@ class Recurrence {
     if (!std::isnan(*s)) return *s;
     double v = 0.0;
     switch (which) {
-      case 0: v = compute_P(n, p, q); break;
-      case 1: v = compute_V(n, p, q); break;
-      default: v = compute_Q(n, p, q); break;
+      case 0:
+        v = compute_P(n, p, q);
+        break;
+      case 1:
+        v = compute_V(n, p, q);
+        break;
+      default:
+        v = compute_Q(n, p, q);
+        break;
     }
     *s = v;
     return v;
@@ -105,11 +111,10 @@ class Recurrence {
     if (kind_ == 0) {
       for (int s = 1; s <= q; ++s) {
         const double ss = s;
-        sum += C(n + s, n) *
-               (nn * (2 * nn + 1) * (2 * nn * ss - nn - ss + 2) / (2 * (nn + 1) * (2 * ss - 1) * (nn + ss)) *
-                    P(s, q - s, p - n + 1) -
-                nn * (2 * nn - 1) / (2 * (nn + 1)) * P(s, q - s, p - n - 1) -
-                nn * (4 * nn * nn - 1) / (2 * (nn + 1) * (2 * ss + 1)) * V(s, q - s - 2, p - n + 1));
+        sum += C(n + s, n) * (nn * (2 * nn + 1) * (2 * nn * ss - nn - ss + 2) /
+                                  (2 * (nn + 1) * (2 * ss - 1) * (nn + ss)) * P(s, q - s, p - n + 1) -
+                              nn * (2 * nn - 1) / (2 * (nn + 1)) * P(s, q - s, p - n - 1) -
+                              nn * (4 * nn * nn - 1) / (2 * (nn + 1) * (2 * ss + 1)) * V(s, q - s - 2, p - n + 1));
       }
     } else if (kind_ == 1) {
       for (int s = 1; s <= q; ++s) {
@@ -161,8 +166,8 @@ class Recurrence {
     } else {
       for (int s = 2; s <= q; ++s) {
         const double ss = s;
-        sum += C(n + s, n + 2) *
-               (ss / (nn + 1) * Q(s, q - s - 1, p - n) - 2 / (nn * ss * (nn + 1)) * P(s, q - s, p - n));
+        sum +=
+            C(n + s, n + 2) * (ss / (nn + 1) * Q(s, q - s - 1, p - n) - 2 / (nn * ss * (nn + 1)) * P(s, q - s, p - n));
       }
     }
     return sum;
@@ -202,7 +207,8 @@ void xc_series(std::vector<double>& c11, std::vector<double>& c12) {
   for (int a = 0; a <= K + 2; ++a) {
     binom_row[a * (K + 3)] = 1.0;
     for (int b = 1; b <= a; ++b)
-      binom_row[a * (K + 3) + b] = binom_row[(a - 1) * (K + 3) + b - 1] + (b <= a - 1 ? binom_row[(a - 1) * (K + 3) + b] : 0.0);
+      binom_row[a * (K + 3) + b] =
+          binom_row[(a - 1) * (K + 3) + b - 1] + (b <= a - 1 ? binom_row[(a - 1) * (K + 3) + b] : 0.0);
   }
   auto C = [&](int a, int b) { return binom_row[a * (K + 3) + b]; };
   const int M = K + 1;
@@ -374,7 +380,8 @@ double evaluate(const Function& fn, double s) {
 
 void check_s(double s) {
   if (!std::isfinite(s)) fail(ErrorKind::Numerical, "two-sphere resistance: non-finite separation");
-  if (s <= 2.0) fail(ErrorKind::Numerical, "two-sphere resistance: s = r/a must exceed 2 (got " + std::to_string(s) + ")");
+  if (s <= 2.0)
+    fail(ErrorKind::Numerical, "two-sphere resistance: s = r/a must exceed 2 (got " + std::to_string(s) + ")");
 }
 
 }  // namespace

@@ -83,12 +83,12 @@ class RigidBodyHydro {
   int n_ = 0, n0_ = 0, nr_ = 0;
   long inversions_ = 0;
   // Body 0, in its body frame (constant).
-  Eigen::MatrixXd Minv00_;   // (11 N_0)^2, only when there are other bodies
-  Eigen::MatrixXd K0T_;      // M_00^-1 Sigma_0 (11 N_0 x 6)
-  Eigen::MatrixXd Y0_;       // M_00^-1 C_q, q = 0..4 (11 N_0 x 5): c_0 = sum_q e_q C_q
-  Eigen::Matrix<double, 6, 6> A00_;     // Sigma_0^T (M_00^-1 + L_00) Sigma_0
-  Eigen::Matrix<double, 6, 5> B00_;     // Sigma_0^T (M_00^-1 + L_00) C_q
-  std::vector<NearPair> near00_;        // near-field pairs inside body 0 (body frame)
+  Eigen::MatrixXd Minv00_;           // (11 N_0)^2, only when there are other bodies
+  Eigen::MatrixXd K0T_;              // M_00^-1 Sigma_0 (11 N_0 x 6)
+  Eigen::MatrixXd Y0_;               // M_00^-1 C_q, q = 0..4 (11 N_0 x 5): c_0 = sum_q e_q C_q
+  Eigen::Matrix<double, 6, 6> A00_;  // Sigma_0^T (M_00^-1 + L_00) Sigma_0
+  Eigen::Matrix<double, 6, 5> B00_;  // Sigma_0^T (M_00^-1 + L_00) C_q
+  std::vector<NearPair> near00_;     // near-field pairs inside body 0 (body frame)
   // Cache of the last evaluate (body-0 coordinates).
   Eigen::Matrix3d Q0_ = Eigen::Matrix3d::Identity();
   Vec5 e0_ = Vec5::Zero();

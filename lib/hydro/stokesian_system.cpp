@@ -83,8 +83,8 @@ Eigen::Matrix3d best_rotation(const std::vector<Eigen::Vector3d>& x0, const std:
 // (within the allowance), or rebuild. Either way the far field in use differs from the
 // exact one by at most refresh_fraction in every pair vector.
 StokesianSystem::FarFieldAction StokesianSystem::reuse_action(const std::vector<Eigen::Vector3d>& ref,
-                                                               const std::vector<Eigen::Vector3d>& x, bool valid,
-                                                               const Eigen::Matrix3d& Q_in_use, Eigen::Matrix3d* Q) {
+                                                              const std::vector<Eigen::Vector3d>& x, bool valid,
+                                                              const Eigen::Matrix3d& Q_in_use, Eigen::Matrix3d* Q) {
   *Q = Q_in_use;
   if (!valid || ref.size() != x.size() || p_.refresh_fraction <= 0) return FarFieldAction::Rebuild;
   const double keep = max_pair_change(ref, x, Q_in_use);
@@ -251,7 +251,7 @@ void StokesianSystem::set_positions_grouped(const std::vector<Eigen::Vector3d>& 
   Eigen::MatrixXd B11(6 * N1, 6 * N1);  // D1 S^-1_FT,FT D1^T
   for (int l = 0; l < 2 * N1; ++l) B11.middleRows<3>(3 * l) = G0Q_ * Sl.middleRows<3>(11 * (l / 2) + 3 * (l % 2));
   const Eigen::MatrixXd B01 = -(Zl * Sl);  // 6 N0 x 6 N1
-  bool contiguous = true;  // g0 = 0 .. N0-1, g1 = N0 .. N-1 (the DEM's layout)
+  bool contiguous = true;                  // g0 = 0 .. N0-1, g1 = N0 .. N-1 (the DEM's layout)
   for (int k = 0; k < N0 && contiguous; ++k) contiguous = g0_[k] == k;
   Rinf_uu_.resize(6 * n_, 6 * n_);
   if (contiguous) {
@@ -364,7 +364,8 @@ Eigen::Matrix3d StokesianSystem::shear_gradient(double gammadot) {
 
 Eigen::VectorXd StokesianSystem::e_inf(const Eigen::Matrix3d& G) const {
   if (!G.allFinite()) fail(ErrorKind::Numerical, "hydro: non-finite velocity gradient");
-  if (std::abs(G.trace()) > 1e-12 * (1 + G.norm())) fail(ErrorKind::Input, "hydro: velocity gradient must be traceless");
+  if (std::abs(G.trace()) > 1e-12 * (1 + G.norm()))
+    fail(ErrorKind::Input, "hydro: velocity gradient must be traceless");
   const Eigen::Matrix3d E = 0.5 * (G + G.transpose());
   const Vec5 c = to_basis(E);
   Eigen::VectorXd e(5 * n_);
@@ -459,7 +460,8 @@ Eigen::VectorXd StokesianSystem::stresslets_from_relative(const Eigen::VectorXd&
 
 Eigen::VectorXd StokesianSystem::stresslets(const Eigen::VectorXd& U_Omega, const Eigen::Matrix3d& G) const {
   SHEARAGG_CHECK(U_Omega.size() == 6 * n_, "velocity vector size");
-  if (!p_.stresslets) fail(ErrorKind::Internal, "hydro: stresslets requested from a system built without them (HydroParams::stresslets)");
+  if (!p_.stresslets)
+    fail(ErrorKind::Internal, "hydro: stresslets requested from a system built without them (HydroParams::stresslets)");
   return stresslets_from_relative(U_Omega - undisturbed(G), G);
 }
 
@@ -499,8 +501,9 @@ RigidMotion StokesianSystem::solve_rigid(const std::vector<std::vector<int>>& gr
   for (size_t g = 0; g < groups.size(); ++g) {
     if (groups[g].empty()) fail(ErrorKind::Input, "hydro: rigid group " + std::to_string(g) + " is empty");
     for (int k : groups[g]) {
-      if (k < 0 || k >= n_) fail(ErrorKind::Input, "hydro: rigid group " + std::to_string(g) + " names particle " +
-                                                     std::to_string(k) + " (have " + std::to_string(n_) + ")");
+      if (k < 0 || k >= n_)
+        fail(ErrorKind::Input, "hydro: rigid group " + std::to_string(g) + " names particle " + std::to_string(k) +
+                                   " (have " + std::to_string(n_) + ")");
       if (owner[k] >= 0) fail(ErrorKind::Input, "hydro: particle " + std::to_string(k) + " is in two rigid groups");
       owner[k] = static_cast<int>(g);
     }

@@ -27,7 +27,7 @@ namespace shearagg::hydro {
 // Result of a mobility solve. Velocities are absolute (lab frame, undisturbed flow
 // included); stresslets as 5-vectors per particle (see above).
 struct Motion {
-  Eigen::VectorXd U_Omega;   // 6N
+  Eigen::VectorXd U_Omega;    // 6N
   Eigen::VectorXd stresslet;  // 5N
 };
 
@@ -157,11 +157,11 @@ class StokesianSystem {
   Eigen::MatrixXd G0uu_;                 // FT block of g0's M^-1 (6 N_0)^2, reference frame
   Eigen::MatrixXd G0uu_lab_;             // the same turned by G0uu_lab_Q_
   Eigen::Matrix3d G0uu_lab_Q_ = Eigen::Matrix3d::Zero();
-  Eigen::MatrixXd G0e_;                  // g0's M^-1 E_q (11 N_0 x 5, per-particle layout), reference frame
+  Eigen::MatrixXd G0e_;  // g0's M^-1 E_q (11 N_0 x 5, per-particle layout), reference frame
   Eigen::Matrix3d G0Q_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d G0c_ref_ = Eigen::Vector3d::Zero(), G0c_ = Eigen::Vector3d::Zero();
-  Eigen::MatrixXd GZ_;                   // M_00^-1 M_01, reference frame (11 N_0 x 11 N_1, per-particle layout)
-  Eigen::LLT<Eigen::MatrixXd> GS_;       // Schur complement S
+  Eigen::MatrixXd GZ_;              // M_00^-1 M_01, reference frame (11 N_0 x 11 N_1, per-particle layout)
+  Eigen::LLT<Eigen::MatrixXd> GS_;  // Schur complement S
   bool g0_valid_ = false;
 
   HydroParams p_;
@@ -171,7 +171,7 @@ class StokesianSystem {
   Eigen::MatrixXd Mfac_;      // Cholesky factor (lower) of the permuted grand mobility [S; FT] at x_ref_
   Eigen::MatrixXd Rinf_ref_;  // 6N x 6N far-field resistance (Schur complement inverse) at x_ref_
   Eigen::MatrixXd Rinf_uu_;   // the same turned to the current configuration: Q Rinf_ref Q^T
-  Eigen::Matrix3d Q_ = Eigen::Matrix3d::Identity();            // x_ref_ frame -> current frame
+  Eigen::Matrix3d Q_ = Eigen::Matrix3d::Identity();                           // x_ref_ frame -> current frame
   Eigen::Matrix<double, 5, 5> D5_ = Eigen::Matrix<double, 5, 5>::Identity();  // Q on stresslet 5-vectors
   bool rotated_ = false;
   std::vector<LubPair> lub_;

@@ -71,7 +71,8 @@ Block11 pair_block(const BlockScalars& c, const Eigen::Vector3d& d, bool self_bl
   Eigen::Matrix<double, 5, 3> G, H;
   for (int k = 0; k < 3; ++k) {
     const Eigen::Vector3d ek = Eigen::Vector3d::Unit(k);
-    const Eigen::Matrix3d Gk = c.xg * d(k) * (dd - I / 3.0) + c.yg * (d * ek.transpose() + ek * d.transpose() - 2 * d(k) * dd);
+    const Eigen::Matrix3d Gk =
+        c.xg * d(k) * (dd - I / 3.0) + c.yg * (d * ek.transpose() + ek * d.transpose() - 2 * d(k) * dd);
     const Eigen::Vector3d ak = ek.cross(d);
     const Eigen::Matrix3d Hk = c.yh * (ak * d.transpose() + d * ak.transpose());
     G.col(k) = sym5(Gk);

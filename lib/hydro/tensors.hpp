@@ -31,7 +31,7 @@ using Block11 = Eigen::Matrix<double, 11, 11>;
 
 // Row p = basis tensor e_p flattened as (3 i + j).
 const Eigen::Matrix<double, 5, 9>& stresslet_basis();
-Vec5 to_basis(const Eigen::Matrix3d& S);  // c_p = e_p : S  (S symmetric traceless)
+Vec5 to_basis(const Eigen::Matrix3d& S);    // c_p = e_p : S  (S symmetric traceless)
 Eigen::Matrix3d from_basis(const Vec5& c);  // S = sum_p c_p e_p
 
 // The 11 dimensional scalars of one block (already multiplied by 6 pi mu a etc.).

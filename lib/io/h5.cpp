@@ -59,8 +59,7 @@ void write_dataset(const Group& g, const std::string& name, const std::vector<T>
   if (n > 0) {
     // One chunk holding the whole dataset (the project's datasets are small), with the
     // Fletcher32 checksum that HDF5 verifies on every read.
-    if (H5Pset_chunk(dcpl.id(), static_cast<int>(shape.size()), shape.data()) < 0 ||
-        H5Pset_fletcher32(dcpl.id()) < 0)
+    if (H5Pset_chunk(dcpl.id(), static_cast<int>(shape.size()), shape.data()) < 0 || H5Pset_fletcher32(dcpl.id()) < 0)
       io_error(g.where(name), "cannot set up the checksummed layout");
   }
   Handle ds(H5Dcreate2(g.id(), name.c_str(), file_type, space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT), H5Dclose);
@@ -276,7 +275,8 @@ std::vector<std::string> Group::read_strings(const std::string& name) const {
   hsize_t n = 0;
   if (H5Sget_simple_extent_dims(space.id(), &n, nullptr) < 0) input_error(where(name), "bad dataspace");
   // Each element is a heap reference of at least 8 bytes in the file.
-  if (file_size_ > 0 && n > file_size_ / 8) input_error(where(name), "declared extent exceeds the file (corrupt dataspace)");
+  if (file_size_ > 0 && n > file_size_ / 8)
+    input_error(where(name), "declared extent exceeds the file (corrupt dataspace)");
   std::vector<char*> ptrs(n, nullptr);
   Handle t = vlen_utf8_type();
   if (n > 0 && H5Dread(ds.id(), t.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0)
@@ -321,8 +321,7 @@ Group open_file(const std::string& path) {
   silence_hdf5();
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) input_error(path, "no such file");
-  if (H5Fis_hdf5(path.c_str()) <= 0)
-    input_error(path, "not an HDF5 file (or truncated/corrupt)");
+  if (H5Fis_hdf5(path.c_str()) <= 0) input_error(path, "not an HDF5 file (or truncated/corrupt)");
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   if (ec || size == 0) input_error(path, "cannot determine the file size");
   Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
@@ -361,8 +360,8 @@ void probe_read(const std::string& path, const std::function<void()>& read, unsi
     input_error(path, std::string("corrupt file: reading it crashes the HDF5 library (") +
                           (WTERMSIG(status) == SIGALRM ? "time limit" : strsignal(WTERMSIG(status))) + ")");
   if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
-    input_error(path, "corrupt file: reading it crashes the HDF5 library (exit " +
-                          std::to_string(WEXITSTATUS(status)) + ")");
+    input_error(path,
+                "corrupt file: reading it crashes the HDF5 library (exit " + std::to_string(WEXITSTATUS(status)) + ")");
 }
 
 void Group::close_file() {
@@ -384,7 +383,8 @@ void Group::close_file() {
     if (w <= 0) {
       const int e = errno;
       ::close(fd);
-      io_error(file_, std::string("cannot write (disk full or file-size limit?): ") + std::strerror(w < 0 ? e : ENOSPC));
+      io_error(file_,
+               std::string("cannot write (disk full or file-size limit?): ") + std::strerror(w < 0 ? e : ENOSPC));
     }
     done += static_cast<size_t>(w);
   }

@@ -28,9 +28,12 @@ double Kernel::frequency(double R_i, double R_j, int n_i, int n_j, double delta_
       const double R = R_i + R_j;
       return (4.0 / 3.0) * e * e * e * R * R * R / delta_v;
     }
-    case KernelKind::Constant: return k0 / delta_v;
-    case KernelKind::Sum: return k0 * (n_i + n_j) / delta_v;
-    case KernelKind::Product: return k0 * n_i * n_j / delta_v;
+    case KernelKind::Constant:
+      return k0 / delta_v;
+    case KernelKind::Sum:
+      return k0 * (n_i + n_j) / delta_v;
+    case KernelKind::Product:
+      return k0 * n_i * n_j / delta_v;
   }
   fail(ErrorKind::Internal, "mc.kernel: a kernel without a frequency");
 }
@@ -144,7 +147,7 @@ Event schedule_event(const Population& pop, const RunConfig& cfg) {
   e.f_tot = rates.total();
   e.waiting_time = waiting_time(e.f_tot, rng.uniform());  // E4
   e.time_after = pop.time + e.waiting_time;
-  const auto [i, j] = rates.choose(rng.uniform());          // E5-E6
+  const auto [i, j] = rates.choose(rng.uniform());  // E5-E6
   const Aggregate& ai = pop.aggregates[static_cast<size_t>(i)];
   const Aggregate& aj = pop.aggregates[static_cast<size_t>(j)];
   e.id_i = ai.id;
@@ -190,9 +193,8 @@ void apply_encounter(Population& pop, const Event& ev, const EncounterResult& re
     mismatch("encounter result is for event " + std::to_string(res.event_index) + ", not " +
              std::to_string(ev.event_index));
   if (res.input_i != ev.id_i || res.input_j != ev.id_j)
-    mismatch("encounter result is for aggregates (" + std::to_string(res.input_i) + ", " +
-             std::to_string(res.input_j) + "), the event's pair is (" + std::to_string(ev.id_i) + ", " +
-             std::to_string(ev.id_j) + ")");
+    mismatch("encounter result is for aggregates (" + std::to_string(res.input_i) + ", " + std::to_string(res.input_j) +
+             "), the event's pair is (" + std::to_string(ev.id_i) + ", " + std::to_string(ev.id_j) + ")");
   if (ev.config_digest != cfg.digest) mismatch("the event was drawn with another configuration (digest differs)");
   int slot_i = -1, slot_j = -1;
   for (size_t k = 0; k < pop.aggregates.size(); ++k) {
@@ -200,7 +202,8 @@ void apply_encounter(Population& pop, const Event& ev, const EncounterResult& re
     if (pop.aggregates[k].id == ev.id_j) slot_j = static_cast<int>(k);
   }
   if (slot_i < 0 || slot_j < 0) mismatch("the event's aggregates are not in the snapshot");
-  const int n_in = pop.aggregates[static_cast<size_t>(slot_i)].size() + pop.aggregates[static_cast<size_t>(slot_j)].size();
+  const int n_in =
+      pop.aggregates[static_cast<size_t>(slot_i)].size() + pop.aggregates[static_cast<size_t>(slot_j)].size();
   int n_out = 0;
   for (const auto& a : res.aggregates) n_out += a.size();
   if (n_out != n_in)

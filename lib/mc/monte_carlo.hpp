@@ -15,7 +15,7 @@ namespace shearagg::mc {
 // Pair frequency f_ij in internal units (1/time), docs/model.md E2, or a verification
 // kernel (constant/sum/product, f_ij = K/DeltaV) when cfg.mc.kernel says so.
 struct Kernel {
-  KernelKind kind = KernelKind::Encounter;  // mc.kernel
+  KernelKind kind = KernelKind::Encounter;    // mc.kernel
   double eps_monomer = 1.0, eps_other = 0.5;  // E2 cross-section factors
   double k0 = 0.0;                            // verification coefficient (internal a^3 gammadot)
   static Kernel from_config(const RunConfig& cfg);
@@ -28,8 +28,8 @@ struct Kernel {
 class PairRates {
  public:
   PairRates(const std::vector<Aggregate>& aggs, const Kernel& k, double delta_v);
-  double total() const { return total_; }             // E3
-  double rate(int i, int j) const;                    // f_ij (i != j)
+  double total() const { return total_; }  // E3
+  double rate(int i, int j) const;         // f_ij (i != j)
   // E5-E6: the pair with probability f_ij / f_tot, by walking cumulative sums
   // (row sums first, then within the row) with one uniform u in [0,1).
   std::pair<int, int> choose(double u) const;

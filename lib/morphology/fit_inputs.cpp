@@ -71,15 +71,15 @@ FitSelection FitInputs::points() const {
     return std::tie(a.realization, a.event, a.id, a.size, ra) < std::tie(b.realization, b.event, b.id, b.size, rb);
   });
   if (used.size() < 3)
-    fail(ErrorKind::Input, "only " + std::to_string(used.size()) + " aggregates with P >= " +
-                               std::to_string(opt_.min_size) + " in inputs every " + std::to_string(opt_.every) +
-                               " events; at least 3 are needed");
+    fail(ErrorKind::Input, "only " + std::to_string(used.size()) +
+                               " aggregates with P >= " + std::to_string(opt_.min_size) + " in inputs every " +
+                               std::to_string(opt_.every) + " events; at least 3 are needed");
   FitSelection sel;
   sel.inputs = info_;
   for (const Row& r : used) {
     if (!(rg(r) > 0.0))
-      fail(ErrorKind::Input, info_[r.input].path + ": aggregate " + std::to_string(r.id) + " has P = " +
-                                 std::to_string(r.size) + " but Rg = 0");
+      fail(ErrorKind::Input, info_[r.input].path + ": aggregate " + std::to_string(r.id) +
+                                 " has P = " + std::to_string(r.size) + " but Rg = 0");
     sel.points.push_back(FitPoint{static_cast<double>(r.size), rg(r), r.realization});
     ++sel.inputs[r.input].n_used;
   }

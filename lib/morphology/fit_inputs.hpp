@@ -41,8 +41,8 @@ class FitInputs {
   // One set: the aggregates of one (realization, event) of one input file. Error(Mismatch)
   // if the event count is unknown (-1) while every > 0, or if the same (realization, event)
   // was added before (the same snapshot in two files).
-  void add(const std::string& path, const std::string& population, const std::string& realization,
-           std::int64_t event, const std::vector<FitAggregate>& aggregates);
+  void add(const std::string& path, const std::string& population, const std::string& realization, std::int64_t event,
+           const std::vector<FitAggregate>& aggregates);
 
   // Reads one input file and adds its sets: an HDF5 population snapshot or encounter result
   // (measured with the default geometry options), or a per-aggregate CSV table written by

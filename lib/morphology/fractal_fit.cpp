@@ -19,14 +19,12 @@ constexpr auto kBootRealizations = StreamPurpose::BootstrapRealizations;
 
 // Unbiased integer in [0, n) by rejection (platform independent, unlike std:: distributions).
 std::size_t bounded(Rng& r, std::uint64_t n) {
-  const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() -
-                              std::numeric_limits<std::uint64_t>::max() % n;
+  const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % n;
   std::uint64_t v;
   do v = r.next();
   while (v >= limit);
   return static_cast<std::size_t>(v % n);
 }
-
 
 std::optional<LineFit> try_fit(const std::vector<double>& x, const std::vector<double>& y) {
   const std::size_t n = x.size();
@@ -102,7 +100,7 @@ FractalFit fit_fractal(const std::vector<FitPoint>& pts, const FractalFitOptions
     if (!(std::isfinite(p.size) && p.size > 0.0 && std::isfinite(p.rg) && p.rg > 0.0))
       fail(ErrorKind::Input, "fit point " + std::to_string(i) + " (realization '" + p.realization +
                                  "') needs finite P > 0 and Rg > 0 (P = 1 has Rg = 0: raise the minimum size)");
-    x[i] = std::log(p.rg);    // E28 in log form: ln P = ln k_f + d_f ln(Rg/a)
+    x[i] = std::log(p.rg);  // E28 in log form: ln P = ln k_f + d_f ln(Rg/a)
     y[i] = std::log(p.size);
     groups[p.realization].push_back(i);
   }

@@ -34,7 +34,7 @@ struct FractalFitOptions {
 
 struct Interval {
   double lo = 0.0, hi = 0.0;
-  bool available = false;      // false: not computable (e.g. one realization)
+  bool available = false;  // false: not computable (e.g. one realization)
   std::int64_t replicates_used = 0;
   std::int64_t replicates_skipped = 0;  // degenerate resamples (all Rg equal)
 };
@@ -46,7 +46,7 @@ struct FractalFit {
   double d_f = 0.0, k_f = 0.0, ln_k_f = 0.0;
   double residual_sd = 0.0;  // scatter of ln P about the fit, sqrt(SSR/(n-2))
   double r_squared = 0.0;
-  double se_d_f = 0.0, se_ln_k_f = 0.0;  // OLS standard errors (assume independent points)
+  double se_d_f = 0.0, se_ln_k_f = 0.0;               // OLS standard errors (assume independent points)
   Interval d_f_ci_aggregates, k_f_ci_aggregates;      // resampling aggregates
   Interval d_f_ci_realizations, k_f_ci_realizations;  // resampling whole realizations
   FractalFitOptions options;

@@ -40,9 +40,8 @@ PairScan scan_pairs(const std::vector<Vec3>& x, const GeometryOptions& opt, bool
   // Sweep and prune along x: sort by x (ties by index, so the scan is deterministic).
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return x[a].x() < x[b].x() || (x[a].x() == x[b].x() && a < b);
-  });
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return x[a].x() < x[b].x() || (x[a].x() == x[b].x() && a < b); });
   for (int ii = 0; ii < n; ++ii) {
     const int i = order[ii];
     for (int jj = ii + 1; jj < n; ++jj) {
@@ -81,7 +80,7 @@ std::vector<Bond> detect_bonds(const std::vector<Vec3>& x, double bond_tol) {
 }
 
 std::vector<std::pair<int, int>> checked_bond_pairs(const Aggregate& agg, const GeometryOptions& opt,
-                                                   const std::string& context) {
+                                                    const std::string& context) {
   const int P = agg.size();
   const double bond_cut = 2.0 * (1.0 + opt.bond_tol);
   std::vector<std::pair<int, int>> pairs;
@@ -116,8 +115,8 @@ void check_overlap(const Aggregate& agg, const GeometryOptions& opt, const std::
   if (scan.has_overlap)
     fail(ErrorKind::Input, context + ": particles " + std::to_string(scan.overlap_p) + " and " +
                                std::to_string(scan.overlap_q) + " overlap: centre distance " +
-                               fmt(scan.overlap_distance) + " a < 2a(1 - max_overlap) = " +
-                               fmt(2.0 * (1.0 - opt.max_overlap)) + " a");
+                               fmt(scan.overlap_distance) +
+                               " a < 2a(1 - max_overlap) = " + fmt(2.0 * (1.0 - opt.max_overlap)) + " a");
 }
 
 double mean_square_radius(const std::vector<Vec3>& x, const Vec3& cm) {
@@ -207,8 +206,7 @@ std::array<double, 3> ellipsoid_semi_axes(const Eigen::Matrix3d& inertia, int P)
 
 double aspect_ratio(const std::array<double, 3>& s) { return 2.0 * s[0] / (s[1] + s[2]); }  // E26
 
-AggregateMorphology analyze_aggregate(const Aggregate& agg, const GeometryOptions& opt,
-                                      const std::string& context) {
+AggregateMorphology analyze_aggregate(const Aggregate& agg, const GeometryOptions& opt, const std::string& context) {
   check_particles(agg, context);
   const std::vector<std::pair<int, int>> pairs = checked_bond_pairs(agg, opt, context);
   check_overlap(agg, opt, context);
@@ -232,8 +230,7 @@ AggregateMorphology analyze_aggregate(const Aggregate& agg, const GeometryOption
   return m;
 }
 
-std::vector<AggregateMorphology> analyze_aggregates(const std::vector<Aggregate>& aggs,
-                                                    const GeometryOptions& opt,
+std::vector<AggregateMorphology> analyze_aggregates(const std::vector<Aggregate>& aggs, const GeometryOptions& opt,
                                                     const std::string& source) {
   std::vector<AggregateMorphology> out;
   out.reserve(aggs.size());

@@ -45,8 +45,8 @@ struct AggregateMorphology {
 
 // Pairs found by one proximity scan of the centres (sweep along x).
 struct PairScan {
-  std::vector<Bond> bonds;          // pairs with distance <= 2(1 + bond_tol), sorted (p, q)
-  bool has_overlap = false;         // a pair closer than 2(1 - max_overlap) exists
+  std::vector<Bond> bonds;             // pairs with distance <= 2(1 + bond_tol), sorted (p, q)
+  bool has_overlap = false;            // a pair closer than 2(1 - max_overlap) exists
   int overlap_p = -1, overlap_q = -1;  // the first such pair in (p, q) order
   double overlap_distance = 0.0;
 };
@@ -66,15 +66,15 @@ void check_particles(const Aggregate& agg, const std::string& context);
 // The stored bonds as sorted (p < q) pairs; Error(Input) for an invalid or repeated pair or
 // a bond longer than 2a(1 + bond_tol).
 std::vector<std::pair<int, int>> checked_bond_pairs(const Aggregate& agg, const GeometryOptions& opt,
-                                                   const std::string& context);
+                                                    const std::string& context);
 // Error(Input) if two centres are closer than 2a(1 - max_overlap).
 void check_overlap(const Aggregate& agg, const GeometryOptions& opt, const std::string& context);
 
 // The centre of mass and the outer radius (E1) are population/geometry.hpp's
 // (shearagg::centre_of_mass, shearagg::outer_radius), shared with the Monte Carlo.
 double mean_square_radius(const std::vector<Vec3>& x, const Vec3& cm);  // (1/P) sum |x_k - x_cm|^2
-double radius_of_gyration(double mean_square);                // E21: point masses
-double radius_of_gyration_sphere(double mean_square);         // sqrt(Rg^2 + (3/5) a^2)
+double radius_of_gyration(double mean_square);                          // E21: point masses
+double radius_of_gyration_sphere(double mean_square);                   // sqrt(Rg^2 + (3/5) a^2)
 
 // Bond graph in CSR form: the neighbours of k are nbr[start[k] .. start[k+1]), increasing.
 struct BondGraph {
@@ -90,7 +90,7 @@ TrimerAngles trimer_angles(const std::vector<Vec3>& x, const BondGraph& g);  // 
 
 int bond_components(int P, const std::vector<std::pair<int, int>>& pairs);  // connected components
 
-Eigen::Matrix3d inertia_tensor(const std::vector<Vec3>& x, const Vec3& cm);  // E23-E24, m = 1, a = 1
+Eigen::Matrix3d inertia_tensor(const std::vector<Vec3>& x, const Vec3& cm);        // E23-E24, m = 1, a = 1
 std::array<double, 3> ellipsoid_semi_axes(const Eigen::Matrix3d& inertia, int P);  // E25-E26, sorted
 double aspect_ratio(const std::array<double, 3>& semi_axes);                       // E26: 2 a1/(a2 + a3)
 
@@ -98,12 +98,10 @@ double aspect_ratio(const std::array<double, 3>& semi_axes);                    
 // unique, stored bond lengths <= 2(1 + bond_tol), no overlap beyond max_overlap) and
 // computes its morphology from its stored bonds. Throws Error(Input) whose message
 // starts with `context` (e.g. "file.h5: aggregate 17").
-AggregateMorphology analyze_aggregate(const Aggregate& agg, const GeometryOptions& opt,
-                                      const std::string& context);
+AggregateMorphology analyze_aggregate(const Aggregate& agg, const GeometryOptions& opt, const std::string& context);
 
 // analyze_aggregate for every aggregate; context "<source>: aggregate <id>".
-std::vector<AggregateMorphology> analyze_aggregates(const std::vector<Aggregate>& aggs,
-                                                    const GeometryOptions& opt,
+std::vector<AggregateMorphology> analyze_aggregates(const std::vector<Aggregate>& aggs, const GeometryOptions& opt,
                                                     const std::string& source);
 
 }  // namespace shearagg::morphology

@@ -27,8 +27,7 @@ struct Acc {  // Welford's running mean and variance
 };
 }  // namespace
 
-SnapshotStatistics compute_statistics(const std::vector<AggregateMorphology>& m,
-                                      const StatisticsOptions& opt) {
+SnapshotStatistics compute_statistics(const std::vector<AggregateMorphology>& m, const StatisticsOptions& opt) {
   if (opt.ar_min_size < 1) fail(ErrorKind::Config, "ar_min_size must be >= 1");
   if (!(opt.ar_bin_width > 0.0) || !std::isfinite(opt.ar_bin_width))
     fail(ErrorKind::Config, "ar_bin_width must be finite and > 0");

@@ -54,11 +54,29 @@ void check_label(const std::string& what, const std::string& label) {
 }
 
 const std::vector<std::string>& aggregate_csv_columns() {
-  static const std::vector<std::string> cols = {
-      "population", "realization", "event",  "aggregate_id", "P",     "n_bonds",     "mean_coordination",
-      "n_chains",   "mean_theta_deg", "n_components", "R_a", "Rg_a", "Rg_sphere_a", "a1_a",
-      "a2_a",       "a3_a",        "AR",     "R_m",          "Rg_m",  "Rg_sphere_m", "a1_m",
-      "a2_m",       "a3_m"};
+  static const std::vector<std::string> cols = {"population",
+                                                "realization",
+                                                "event",
+                                                "aggregate_id",
+                                                "P",
+                                                "n_bonds",
+                                                "mean_coordination",
+                                                "n_chains",
+                                                "mean_theta_deg",
+                                                "n_components",
+                                                "R_a",
+                                                "Rg_a",
+                                                "Rg_sphere_a",
+                                                "a1_a",
+                                                "a2_a",
+                                                "a3_a",
+                                                "AR",
+                                                "R_m",
+                                                "Rg_m",
+                                                "Rg_sphere_m",
+                                                "a1_m",
+                                                "a2_m",
+                                                "a3_m"};
   return cols;
 }
 
@@ -175,7 +193,8 @@ std::vector<TableRow> parse_aggregates_csv(const std::string& text, const std::s
   std::size_t ncols = 0;
   long lineno = 0;
   std::size_t pos = 0;
-  const std::vector<std::string> need = {"population", "realization", "event", "aggregate_id", "P", "Rg_a", "Rg_sphere_a"};
+  const std::vector<std::string> need = {"population", "realization", "event",      "aggregate_id",
+                                         "P",          "Rg_a",        "Rg_sphere_a"};
   std::vector<std::size_t> ix(need.size());
   while (pos < text.size()) {
     std::size_t end = text.find('\n', pos);
@@ -199,7 +218,8 @@ std::vector<TableRow> parse_aggregates_csv(const std::string& text, const std::s
       continue;
     }
     if (f.size() != ncols)
-      fail(ErrorKind::Input, where + "expected " + std::to_string(ncols) + " fields, found " + std::to_string(f.size()));
+      fail(ErrorKind::Input,
+           where + "expected " + std::to_string(ncols) + " fields, found " + std::to_string(f.size()));
     TableRow r;
     r.line = lineno;
     r.population = std::string(f[ix[0]]);
@@ -236,8 +256,11 @@ json fit_json(const FractalFit& fit, const FitSettings& settings, const std::vec
   };
   json ins = json::array();
   for (const auto& i : inputs)
-    ins.push_back(json{{"path", i.path}, {"population", i.population}, {"realization", i.realization},
-                       {"event", i.event}, {"n_used", i.n_used}});
+    ins.push_back(json{{"path", i.path},
+                       {"population", i.population},
+                       {"realization", i.realization},
+                       {"event", i.event},
+                       {"n_used", i.n_used}});
   json reals = json::array();
   for (std::size_t k = 0; k < fit.realizations.size(); ++k)
     reals.push_back(json{{"realization", fit.realizations[k]}, {"n_aggregates", fit.points_per_realization[k]}});
@@ -264,8 +287,8 @@ json fit_json(const FractalFit& fit, const FitSettings& settings, const std::vec
       {"format", "shearagg-fractal-fit"},
       {"format_version", 1},
       {"model", "E28: P = k_f (Rg/a)^d_f, OLS of ln P on ln(Rg/a)"},
-      {"rg_definition", settings.rg_definition == "point" ? "point: E21, point masses"
-                                                          : "sphere: sqrt(Rg^2 + (3/5) a^2)"},
+      {"rg_definition",
+       settings.rg_definition == "point" ? "point: E21, point masses" : "sphere: sqrt(Rg^2 + (3/5) a^2)"},
       {"min_size", settings.min_size},
       {"every", settings.every},
       {"d_f", fit.d_f},
@@ -283,7 +306,7 @@ json fit_json(const FractalFit& fit, const FitSettings& settings, const std::vec
         {"k_f", interval(fit.k_f_ci_realizations)},
         {"replicates_used", fit.d_f_ci_realizations.replicates_used},
         {"replicates_skipped", fit.d_f_ci_realizations.replicates_skipped},
-        {"note", fit.realizations.size() < 2 ? "needs at least 2 realizations"
+        {"note", fit.realizations.size() < 2   ? "needs at least 2 realizations"
                  : fit.realizations.size() < 6 ? "few realizations: the percentile interval is coarse"
                                                : ""}}},
       {"bootstrap", {{"method", "percentile"}, {"replicates", fit.options.n_bootstrap}, {"seed", fit.options.seed}}},

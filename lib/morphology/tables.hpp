@@ -17,14 +17,14 @@ namespace shearagg::morphology {
 // Where a set of aggregates came from (recorded in every output).
 struct SourceInfo {
   std::string path;
-  std::string kind;                 // "snapshot", "encounter" or "text"
-  std::string population;           // population label ("A", "B") or "" if unknown
-  std::string realization;          // realization label (snapshot: its seed)
-  std::int64_t event = -1;          // encounter events completed (snapshot: next_event), -1 unknown
-  std::optional<double> time;       // population time gammadot*t (dimensionless)
-  std::optional<double> time_s;     // population time t in s
-  std::optional<double> radius_m;   // primary radius a in m (SI columns empty if unknown)
-  std::string bonds;                // "stored", "file" (text bond lines) or "distance"
+  std::string kind;                // "snapshot", "encounter" or "text"
+  std::string population;          // population label ("A", "B") or "" if unknown
+  std::string realization;         // realization label (snapshot: its seed)
+  std::int64_t event = -1;         // encounter events completed (snapshot: next_event), -1 unknown
+  std::optional<double> time;      // population time gammadot*t (dimensionless)
+  std::optional<double> time_s;    // population time t in s
+  std::optional<double> radius_m;  // primary radius a in m (SI columns empty if unknown)
+  std::string bonds;               // "stored", "file" (text bond lines) or "distance"
   GeometryOptions geometry;
 };
 
@@ -66,8 +66,7 @@ struct FitSettings {
   std::string rg_definition = "point";  // "point" (E21) or "sphere"
 };
 
-nlohmann::json fit_json(const FractalFit& fit, const FitSettings& settings,
-                        const std::vector<FitInputInfo>& inputs,
+nlohmann::json fit_json(const FractalFit& fit, const FitSettings& settings, const std::vector<FitInputInfo>& inputs,
                         const std::vector<FitPoint>& points);
 
 // JSON text with two-space indent and a final newline.

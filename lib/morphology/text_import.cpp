@@ -34,8 +34,7 @@ struct Pending {
 
 }  // namespace
 
-TextImport parse_aggregate_text(const std::string& text, const std::string& source,
-                                const TextImportOptions& opt) {
+TextImport parse_aggregate_text(const std::string& text, const std::string& source, const TextImportOptions& opt) {
   auto where = [&](long line) { return source + ":" + std::to_string(line) + ": "; };
   std::optional<LengthUnit> file_units;
   std::optional<double> file_radius;
@@ -81,20 +80,20 @@ TextImport parse_aggregate_text(const std::string& text, const std::string& sour
         p = detail::parse_int(t[2]);
         q = detail::parse_int(t[3]);
       }
-      if (!id || !p || !q)
-        fail(ErrorKind::Input, where(lineno) + "expected 'bond <aggregate_id> <p> <q>' (integers)");
+      if (!id || !p || !q) fail(ErrorKind::Input, where(lineno) + "expected 'bond <aggregate_id> <p> <q>' (integers)");
       bond_lines.push_back({*id, *p, *q, lineno});
     } else {
       if (t.size() != 4)
-        fail(ErrorKind::Input, where(lineno) + "expected '<aggregate_id> <x> <y> <z>', found " +
-                                   std::to_string(t.size()) + " fields");
+        fail(ErrorKind::Input,
+             where(lineno) + "expected '<aggregate_id> <x> <y> <z>', found " + std::to_string(t.size()) + " fields");
       auto id = detail::parse_int(t[0]);
       if (!id) fail(ErrorKind::Input, where(lineno) + "aggregate id '" + std::string(t[0]) + "' is not an integer");
       Vec3 v;
       for (int k = 0; k < 3; ++k) {
         auto d = detail::parse_double(t[1 + k]);
         if (!d) fail(ErrorKind::Input, where(lineno) + "coordinate '" + std::string(t[1 + k]) + "' is not a number");
-        if (!std::isfinite(*d)) fail(ErrorKind::Input, where(lineno) + "non-finite coordinate '" + std::string(t[1 + k]) + "'");
+        if (!std::isfinite(*d))
+          fail(ErrorKind::Input, where(lineno) + "non-finite coordinate '" + std::string(t[1 + k]) + "'");
         v[k] = *d;
       }
       Pending& pa = aggs[*id];
@@ -108,8 +107,9 @@ TextImport parse_aggregate_text(const std::string& text, const std::string& sour
 
   TextImport out;
   if (file_units && opt.units && *file_units != *opt.units)
-    fail(ErrorKind::Mismatch, source + ": file declares 'units " + std::string(*file_units == LengthUnit::A ? "a" : "m") +
-                                  "' but the option asks for " + (*opt.units == LengthUnit::A ? "a" : "m"));
+    fail(ErrorKind::Mismatch, source + ": file declares 'units " +
+                                  std::string(*file_units == LengthUnit::A ? "a" : "m") + "' but the option asks for " +
+                                  (*opt.units == LengthUnit::A ? "a" : "m"));
   if (file_radius && opt.radius_m && std::abs(*file_radius - *opt.radius_m) > 1e-12 * *file_radius)
     fail(ErrorKind::Mismatch, source + ": file declares 'radius " + detail::double_str(*file_radius) +
                                   "' but the option gives " + detail::double_str(*opt.radius_m));
@@ -124,10 +124,12 @@ TextImport parse_aggregate_text(const std::string& text, const std::string& sour
   for (const BondLine& b : bond_lines) {
     auto it = aggs.find(b.id);
     if (it == aggs.end())
-      fail(ErrorKind::Input, where(b.line) + "bond names aggregate " + std::to_string(b.id) + ", which has no particles");
+      fail(ErrorKind::Input,
+           where(b.line) + "bond names aggregate " + std::to_string(b.id) + ", which has no particles");
     const auto n = static_cast<std::int64_t>(it->second.x.size());
     if (b.p < 0 || b.q < 0 || b.p >= n || b.q >= n || b.p == b.q)
-      fail(ErrorKind::Input, where(b.line) + "bond particle indices must be distinct and in [0, " + std::to_string(n) + ")");
+      fail(ErrorKind::Input,
+           where(b.line) + "bond particle indices must be distinct and in [0, " + std::to_string(n) + ")");
     Bond bond;
     bond.p = static_cast<int>(std::min(b.p, b.q));
     bond.q = static_cast<int>(std::max(b.p, b.q));
@@ -142,14 +144,16 @@ TextImport parse_aggregate_text(const std::string& text, const std::string& sour
     for (const Vec3& v : pa.x) {
       a.x.push_back(v * scale);
       if (!a.x.back().allFinite())
-        fail(ErrorKind::Input, source + ": aggregate " + std::to_string(id) + ": coordinate overflow after unit conversion");
+        fail(ErrorKind::Input,
+             source + ": aggregate " + std::to_string(id) + ": coordinate overflow after unit conversion");
     }
     const PairScan scan = scan_pairs(a.x, opt.geometry, !out.bonds_from_file);
     if (scan.has_overlap)
-      fail(ErrorKind::Input, source + ": aggregate " + std::to_string(id) + ": particles on lines " +
-                                 std::to_string(pa.line[scan.overlap_p]) + " and " + std::to_string(pa.line[scan.overlap_q]) +
-                                 " overlap: centre distance " + detail::double_str(scan.overlap_distance) +
-                                 " a < 2a(1 - max_overlap) = " + detail::double_str(2.0 * (1.0 - opt.geometry.max_overlap)) + " a");
+      fail(ErrorKind::Input,
+           source + ": aggregate " + std::to_string(id) + ": particles on lines " +
+               std::to_string(pa.line[scan.overlap_p]) + " and " + std::to_string(pa.line[scan.overlap_q]) +
+               " overlap: centre distance " + detail::double_str(scan.overlap_distance) +
+               " a < 2a(1 - max_overlap) = " + detail::double_str(2.0 * (1.0 - opt.geometry.max_overlap)) + " a");
     a.bonds = out.bonds_from_file ? pa.bonds : scan.bonds;
     out.aggregates.push_back(std::move(a));
     out.lines.push_back(pa.line);

@@ -22,10 +22,10 @@ struct TextImportOptions {
 };
 
 struct TextImport {
-  std::vector<Aggregate> aggregates;  // sorted by id, coordinates in units of a
-  LengthUnit units = LengthUnit::A;   // unit of the file's coordinates
-  std::optional<double> radius_m;     // primary radius a in metres, if known
-  bool bonds_from_file = false;       // true: "bond" lines; false: distance criterion
+  std::vector<Aggregate> aggregates;     // sorted by id, coordinates in units of a
+  LengthUnit units = LengthUnit::A;      // unit of the file's coordinates
+  std::optional<double> radius_m;        // primary radius a in metres, if known
+  bool bonds_from_file = false;          // true: "bond" lines; false: distance criterion
   std::vector<std::vector<long>> lines;  // source line of each particle, per aggregate (for messages)
 };
 
@@ -33,8 +33,7 @@ struct TextImport {
 // for malformed lines, non-finite numbers, particle overlap beyond the bound, a bond line
 // that names an unknown aggregate or particle, or a file without particles; Error(Mismatch)
 // when a directive contradicts the options.
-TextImport parse_aggregate_text(const std::string& text, const std::string& source,
-                                const TextImportOptions& opt);
+TextImport parse_aggregate_text(const std::string& text, const std::string& source, const TextImportOptions& opt);
 
 TextImport read_aggregate_text(const std::string& path, const TextImportOptions& opt);
 

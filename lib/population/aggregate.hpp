@@ -24,13 +24,13 @@ struct Bond {
 
 // A rigid list of primary particles (frozen between encounters) with its contacts.
 struct Aggregate {
-  std::int64_t id = -1;            // stable id, unique within a run
-  std::vector<Vec3> x;             // particle centres (units of a)
-  std::vector<Bond> bonds;         // pairs in JKR contact
-  std::int64_t parent_a = -1;      // lineage: ids of the aggregates it came from (-1: none)
+  std::int64_t id = -1;        // stable id, unique within a run
+  std::vector<Vec3> x;         // particle centres (units of a)
+  std::vector<Bond> bonds;     // pairs in JKR contact
+  std::int64_t parent_a = -1;  // lineage: ids of the aggregates it came from (-1: none)
   std::int64_t parent_b = -1;
-  std::int64_t born_event = -1;    // event index that made it (-1: initial population)
-  std::int64_t clone_of = -1;      // id of the original if this is a doubling clone
+  std::int64_t born_event = -1;  // event index that made it (-1: initial population)
+  std::int64_t clone_of = -1;    // id of the original if this is a doubling clone
 
   int size() const { return static_cast<int>(x.size()); }
 };

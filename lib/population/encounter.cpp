@@ -18,7 +18,7 @@ constexpr int kEventFormatVersion = 1;
 // Sizes above this cannot come from a valid population (system.n0 <= 10000, and the
 // sub-volume doublings keep the number of aggregates, not their sizes, growing).
 constexpr std::int64_t kMaxEventSize = 100000000;
-}
+}  // namespace
 
 std::string event_digest(const json& j) { return fnv1a_hex(j.dump()); }
 
@@ -42,7 +42,7 @@ json event_to_json(const Event& e) {
   j["config_digest"] = e.config_digest;
   j["snapshot_digest"] = e.snapshot_digest;
   j["scales"] = {{"radius", u.length}, {"shear_rate", 1.0 / u.time}, {"force", u.force}};
-  j["units"] = {{"waiting_time", "s"}, {"time_after", "s"}, {"f_tot", "1/s"}, {"outer_radii", "m"},
+  j["units"] = {{"waiting_time", "s"}, {"time_after", "s"}, {"f_tot", "1/s"},       {"outer_radii", "m"},
                 {"offset", "m"},       {"eps", "1"},        {"scales.radius", "m"}, {"scales.shear_rate", "1/s"},
                 {"scales.force", "N"}};
   return j;
@@ -77,10 +77,10 @@ Event event_from_json(const json& j, const std::string& src) {
   if (need("format") != "shearagg-event") err("format", "expected 'shearagg-event'");
   if (need("format_version") != kEventFormatVersion)
     err("format_version", "unsupported version " + need("format_version").dump());
-  static const std::set<std::string> known = {"format", "format_version", "program", "event_index", "waiting_time",
-                                              "time_after", "f_tot", "pair", "sizes", "outer_radii", "eps", "offset",
-                                              "random_stream", "kernel", "config_digest", "snapshot_digest", "scales",
-                                              "units"};
+  static const std::set<std::string> known = {
+      "format",        "format_version", "program",       "event_index",     "waiting_time", "time_after",
+      "f_tot",         "pair",           "sizes",         "outer_radii",     "eps",          "offset",
+      "random_stream", "kernel",         "config_digest", "snapshot_digest", "scales",       "units"};
   for (auto it = j.begin(); it != j.end(); ++it)
     if (!known.count(it.key())) err(it.key(), "unknown field");
   Event e;
@@ -139,7 +139,9 @@ Event read_event(const std::string& path) {
   }
 }
 
-void write_event(const std::string& path, const Event& e) { write_text_atomically(path, event_to_json(e).dump(2) + "\n"); }
+void write_event(const std::string& path, const Event& e) {
+  write_text_atomically(path, event_to_json(e).dump(2) + "\n");
+}
 
 std::string classify_outcome(const std::vector<std::vector<int>>& origin, int n_i, int n_j) {
   if (origin.size() == 1) return "aggregation";

@@ -26,14 +26,14 @@ std::string history_csv(const Population& p) {
   s += '\n';
   for (const HistoryRow& r : p.history) {
     put(s, r.event_index);
-    put(s, r.event_index + 1);         // events done
-    put(s, r.time * p.units.time);     // s
-    put(s, r.time);                    // gammadot t (internal time)
+    put(s, r.event_index + 1);      // events done
+    put(s, r.time * p.units.time);  // s
+    put(s, r.time);                 // gammadot t (internal time)
     put(s, r.n_aggregates);
     put(s, r.delta_v * p.units.volume());
     put(s, r.mean_size);
-    put(s, r.d32 * p.units.length);    // m
-    put(s, r.d32);                     // units of a
+    put(s, r.d32 * p.units.length);  // m
+    put(s, r.d32);                   // units of a
     put(s, r.monomer_fraction);
     put(s, r.dimer_fraction);
     put(s, r.n_doublings);

@@ -25,7 +25,9 @@ constexpr std::int64_t kPopulationFormatVersion = 2;
 // 2: as the population, plus @event_digest, @config_digest
 constexpr std::int64_t kEncounterFormatVersion = 2;
 
-[[noreturn]] void bad(const std::string& where, const std::string& what) { fail(ErrorKind::Input, where + ": " + what); }
+[[noreturn]] void bad(const std::string& where, const std::string& what) {
+  fail(ErrorKind::Input, where + ": " + what);
+}
 
 // Content digest (root attribute `content_digest`): FNV-1a 64 of each item (name and
 // the exact values in the file: SI doubles, int64s, strings), summed over the items so
@@ -109,8 +111,9 @@ void write_units(const h5::Group& root, ContentDigest& dg, const Units& u, doubl
   put_attr(root, dg, "radius_unit", std::string("m"));
   put_attr(root, dg, "shear_rate_unit", std::string("1/s"));
   put_attr(root, dg, "viscosity_unit", std::string("Pa s"));
-  root.set_attr("units_note", "SI in every dataset (see its 'unit' attribute); in memory lengths are in units of "
-                              "the radius, time in 1/shear_rate");
+  root.set_attr("units_note",
+                "SI in every dataset (see its 'unit' attribute); in memory lengths are in units of "
+                "the radius, time in 1/shear_rate");
 }
 
 void expect_unit(const h5::Group& root, ContentDigest& dg, const std::string& name, const std::string& unit) {
@@ -230,7 +233,8 @@ std::vector<Aggregate> read_aggregates(const h5::Group& root, ContentDigest& dg,
   auto boff = get_ints("bond_offset", {na + 1});
   if (off[0] != 0 || boff[0] != 0) bad(g.where("particle_offset"), "offsets must start at 0");
   for (hsize_t k = 0; k < na; ++k) {
-    if (off[k + 1] <= off[k]) bad(g.where("particle_offset"), "aggregate " + std::to_string(k) + " is empty or offsets decrease");
+    if (off[k + 1] <= off[k])
+      bad(g.where("particle_offset"), "aggregate " + std::to_string(k) + " is empty or offsets decrease");
     if (boff[k + 1] < boff[k]) bad(g.where("bond_offset"), "offsets decrease at aggregate " + std::to_string(k));
   }
   const hsize_t np = static_cast<hsize_t>(off[na]), nb = static_cast<hsize_t>(boff[na]);
@@ -431,9 +435,9 @@ void check_run_invariants(const Population& p, const std::string& path) {
   const std::int64_t d = static_cast<std::int64_t>(p.doubling_events.size());
   const std::int64_t np = p.total_particles();
   if (d > 62 || (np >> d) != p.n0 || (np & ((std::int64_t{1} << d) - 1)) != 0)
-    bad(path + ": /aggregates/particle_offset", std::to_string(np) + " primary particles, but @n0 = " +
-                                                    std::to_string(p.n0) + " with " + std::to_string(d) +
-                                                    " doublings (a run has N_p = N0 2^doublings)");
+    bad(path + ": /aggregates/particle_offset", std::to_string(np) +
+                                                    " primary particles, but @n0 = " + std::to_string(p.n0) + " with " +
+                                                    std::to_string(d) + " doublings (a run has N_p = N0 2^doublings)");
 }
 
 // ---------------------------------------------------------------- encounter
@@ -516,8 +520,10 @@ ProjectFileKind project_file_kind(const std::string& path) {
   const std::string f = sniff();
   if (f == "shearagg-population") return ProjectFileKind::Snapshot;
   if (f == "shearagg-encounter") return ProjectFileKind::Encounter;
-  fail(ErrorKind::Input, path + ": HDF5 file is neither a population snapshot nor an encounter result "
-                                "(root attribute 'format' = '" + f + "')");
+  fail(ErrorKind::Input, path +
+                             ": HDF5 file is neither a population snapshot nor an encounter result "
+                             "(root attribute 'format' = '" +
+                             f + "')");
 }
 
 }  // namespace shearagg

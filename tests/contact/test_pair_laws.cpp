@@ -38,7 +38,10 @@ TEST(ContactReference, GapOfLoadTableMatchesModelMd42) {
   // default parameters.
   const Units u = reference_units();
   const ContactModel m = reference_model();
-  struct Row { double load; double h_nm; };
+  struct Row {
+    double load;
+    double h_nm;
+  };
   const Row rows[] = {{10, -1.83268}, {2, -0.73774}, {1, -0.54707}, {0, -0.31690}, {-0.5, -0.16854}, {-1, 0.12576}};
   for (const Row& r : rows) {
     const double h_nm = jkr_gap(m, r.load * m.f_adh) * u.length * 1e9;
@@ -61,8 +64,11 @@ TEST(ContactReference, VanDerWaalsTableMatchesModelMd42) {
   // default parameters. 6 significant digits printed.
   const Units u = reference_units();
   const ContactModel m = reference_model();
-  struct Row { double h_nm; double f_n; };
-  const Row rows[] = {{0, -1.48406e-8},   {0.1, -5.75059e-9}, {1, -2.93871e-10}, {5, -1.31336e-11},
+  struct Row {
+    double h_nm;
+    double f_n;
+  };
+  const Row rows[] = {{0, -1.48406e-8},   {0.1, -5.75059e-9}, {1, -2.93871e-10},  {5, -1.31336e-11},
                       {10, -2.81020e-12}, {20, -5.33017e-13}, {100, -5.84226e-15}};
   for (const Row& r : rows) {
     const double f = vdw_force(m, r.h_nm * 1e-9 / u.length).force * u.force;

@@ -222,7 +222,7 @@ TEST(ContactSprings, YieldThresholdsAndRules) {
     const Vec3 n = random_unit(rng);
     const Vec3 d = (2.0 - 3e-4) * n;
     SpringState s;
-    s.rod_a = tilted_rod(n, m.xi_max * (1 + 1e-6), m.rod_length, rng);  // just beyond
+    s.rod_a = tilted_rod(n, m.xi_max * (1 + 1e-6), m.rod_length, rng);   // just beyond
     s.rod_b = tilted_rod(-n, m.xi_max * (1 - 1e-6), m.rod_length, rng);  // just below
     s.torsion = -m.phi_max * (1 + 1e-9);
     const SpringStrain before = spring_strain(m, d, s);
@@ -275,7 +275,7 @@ TEST(ContactSprings, SlidingAndTwistingTrajectoriesYieldAsDocumented) {
       } else if (rule == YieldRule::Cap) {
         EXPECT_NEAR(e.xi_ab.norm(), m.xi_max, 1e-12);  // perfectly plastic: stays at the maximum
         EXPECT_NEAR(e.xi_ba.norm(), m.xi_max, 1e-12);
-        EXPECT_EQ(rep.yielded_tangential, 2);           // and keeps sliding
+        EXPECT_EQ(rep.yielded_tangential, 2);  // and keeps sliding
       } else if (s == first_yield_step) {
         EXPECT_LT(e.xi_ab.norm(), 1e-14);  // re-anchored unstrained
       }

@@ -92,13 +92,20 @@ TEST(Config, WrongTypesAndNonPhysicalValuesNameTheKey) {
     json value;
   };
   const Case cases[] = {
-      {"system", "radius", -1e-7},         {"system", "radius", 0.0},
-      {"system", "volume_fraction", 1.0},  {"system", "volume_fraction", 0.0},
-      {"system", "n0", 1},                 {"system", "n0", 2.5},
-      {"system", "shear_rate", "fast"},    {"interactions", "youngs_modulus", 0.0},
-      {"interactions", "poisson_ratio", 0.6}, {"interactions", "poisson_ratio", -0.1},
-      {"springs", "k_t", -1.0},            {"springs", "k_phi", -1e-18},
-      {"springs", "yield", "melt"},        {"mc", "eps_other", 1.5},
+      {"system", "radius", -1e-7},
+      {"system", "radius", 0.0},
+      {"system", "volume_fraction", 1.0},
+      {"system", "volume_fraction", 0.0},
+      {"system", "n0", 1},
+      {"system", "n0", 2.5},
+      {"system", "shear_rate", "fast"},
+      {"interactions", "youngs_modulus", 0.0},
+      {"interactions", "poisson_ratio", 0.6},
+      {"interactions", "poisson_ratio", -0.1},
+      {"springs", "k_t", -1.0},
+      {"springs", "k_phi", -1e-18},
+      {"springs", "yield", "melt"},
+      {"mc", "eps_other", 1.5},
       {"dem", "model", "quantum"},
   };
   for (const auto& c : cases) {
@@ -186,7 +193,8 @@ TEST(Config, AnUnknownSettingNameIsAnErrorNamingTheKeyAndTheAllowedNames) {
     FAIL() << "expected a configuration error";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::Config);
-    EXPECT_STREQ(e.what(), "run.json: key 'dem.model': must be \"stokesian\", \"ballistic\" or \"merge\", got \"quantum\"");
+    EXPECT_STREQ(e.what(),
+                 "run.json: key 'dem.model': must be \"stokesian\", \"ballistic\" or \"merge\", got \"quantum\"");
   }
   EXPECT_FALSE(setting_from_name<YieldRule>("Cap").has_value());  // names are case-sensitive
 }

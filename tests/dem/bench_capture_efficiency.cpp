@@ -34,7 +34,8 @@ int main(int argc, char** argv) {
     for (int k = 0; k < n_phi; ++k) {
       const double phi = (k + 0.5) * (M_PI / 2) / n_phi;  // midpoint rule
       double lo = 0.0, hi = 2.0;
-      if (captured(hi, phi)) lo = hi;  // the whole segment is captured
+      if (captured(hi, phi))
+        lo = hi;  // the whole segment is captured
       else
         for (int it = 0; it < n_bis; ++it) {
           const double mid = 0.5 * (lo + hi);

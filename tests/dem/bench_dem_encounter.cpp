@@ -26,7 +26,9 @@ int main(int argc, char** argv) {
     int ni, nj;
   };
   const Case cases[] = {{1, 1}, {9, 1}, {5, 5}, {45, 5}, {90, 10}};
-  std::printf("| population | N (i + j) | outcome | implicit steps | implicit wall (s) | explicit steps/unit time | explicit s per unit time | explicit projected steps | explicit projected wall (s) | step ratio |\n");
+  std::printf(
+      "| population | N (i + j) | outcome | implicit steps | implicit wall (s) | explicit steps/unit time | explicit s "
+      "per unit time | explicit projected steps | explicit projected wall (s) | step ratio |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const char* pop : {"A", "B"}) {
     for (const auto& c : cases) {
@@ -66,9 +68,10 @@ int main(int argc, char** argv) {
       const double steps_per_t = rr.steps / frac_t, wall_per_t = wall / frac_t;
       const double steps = rep.steps / fraction, wall_imp = rep.wall_seconds / fraction;
       const char* mark = fraction < 1 ? "~" : "";
-      std::printf("| %s | %d (%d + %d) | %s | %s%.0f | %s%.2f | %.3g | %.3g | %.3g | %.3g | %s%.0f |\n", pop, c.ni + c.nj,
-                  c.ni, c.nj, fraction < 1 ? "(partial)" : oc.c_str(), mark, steps, mark, wall_imp, steps_per_t, wall_per_t,
-                  steps_per_t * duration, wall_per_t * duration, mark, steps_per_t * duration / steps);
+      std::printf("| %s | %d (%d + %d) | %s | %s%.0f | %s%.2f | %.3g | %.3g | %.3g | %.3g | %s%.0f |\n", pop,
+                  c.ni + c.nj, c.ni, c.nj, fraction < 1 ? "(partial)" : oc.c_str(), mark, steps, mark, wall_imp,
+                  steps_per_t, wall_per_t, steps_per_t * duration, wall_per_t * duration, mark,
+                  steps_per_t * duration / steps);
       std::fflush(stdout);
     }
   }

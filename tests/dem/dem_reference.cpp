@@ -53,8 +53,9 @@ int write(const std::string& dir, const std::vector<ReferenceCase>& cases, const
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: dem_reference golden|yardstick OUTDIR [filter] | compare DIR [integrator] [tol] "
-                         "[far_field_refresh] [filter] [exact|reused]\n");
+    std::fprintf(stderr,
+                 "usage: dem_reference golden|yardstick OUTDIR [filter] | compare DIR [integrator] [tol] "
+                 "[far_field_refresh] [filter] [exact|reused]\n");
     return 2;
   }
   const std::string mode = argv[1], dir = argv[2];
@@ -98,7 +99,9 @@ int main(int argc, char** argv) {
       if (argc > 7 && std::string(argv[7]) != "-") o.coupling = argv[7];
       o.yield_tol_factor = arg_or(argc, argv, 8, -1);
       o.run_in_tol_factor = arg_or(argc, argv, 9, -1);
-      std::printf("| case | N | stored steps | steps (rejected) | wall (s) | same graph | bonds | max final \\|dx\\| (a) | notes |\n");
+      std::printf(
+          "| case | N | stored steps | steps (rejected) | wall (s) | same graph | bonds | max final \\|dx\\| (a) | "
+          "notes |\n");
       std::printf("|---|---|---|---|---|---|---|---|---|\n");
       std::vector<fs::path> files;
       for (const auto& e : fs::directory_iterator(dir))

@@ -118,8 +118,8 @@ inline std::vector<std::pair<int, int>> bond_graph(const dem::EncounterSystem& s
 
 struct StoredResult {
   ReferenceCase input;
-  std::vector<Vec3> x;                    // final positions (units of a)
-  std::vector<std::pair<int, int>> bonds; // final contact graph
+  std::vector<Vec3> x;                     // final positions (units of a)
+  std::vector<std::pair<int, int>> bonds;  // final contact graph
   std::int64_t steps = 0;
   nlohmann::json settings, diagnostics;
 };
@@ -165,12 +165,12 @@ inline StoredResult read_stored(const std::string& path) {
 
 // Runs the case with the given overrides of the test configuration and settings.
 struct RunOverrides {
-  std::string integrator;        // empty: the configuration's default
-  double tol = -1;               // < 0: the configuration's default
-  double far_field_refresh = -1; // < 0: the configuration's default
-  std::string coupling;          // hydrodynamics.far_field_coupling; empty: the default
-  double yield_tol_factor = -1;  // DemSettings::yield_tol_factor; < 0: the default
-  double run_in_tol_factor = -1; // DemSettings::run_in_tol_factor; < 0: the default
+  std::string integrator;         // empty: the configuration's default
+  double tol = -1;                // < 0: the configuration's default
+  double far_field_refresh = -1;  // < 0: the configuration's default
+  std::string coupling;           // hydrodynamics.far_field_coupling; empty: the default
+  double yield_tol_factor = -1;   // DemSettings::yield_tol_factor; < 0: the default
+  double run_in_tol_factor = -1;  // DemSettings::run_in_tol_factor; < 0: the default
 };
 
 inline StoredResult run_case(const ReferenceCase& c, const RunOverrides& o, dem::DemReport* rep_out = nullptr,

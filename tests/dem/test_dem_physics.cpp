@@ -8,9 +8,9 @@
 
 #include <cstdio>
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
-#include <cctype>
 #include <limits>
 #include <ostream>
 #include <string>
@@ -74,11 +74,11 @@ std::string integrator_test_name(const ::testing::TestParamInfo<Integrator>& inf
   return n;
 }
 
-#define SKIP_UNLESS_AFFORDABLE(simulated_time)                                                        \
-  do {                                                                                                \
-    if (!affordable(simulated_time))                                                                  \
+#define SKIP_UNLESS_AFFORDABLE(simulated_time)                                                       \
+  do {                                                                                               \
+    if (!affordable(simulated_time))                                                                 \
       GTEST_SKIP() << GetParam().name << " cannot afford " << (simulated_time) << "/gammadot here (" \
-                   << GetParam().affordable_time << " at most, kIntegrators)";                        \
+                   << GetParam().affordable_time << " at most, kIntegrators)";                       \
   } while (0)
 }  // namespace
 
@@ -113,7 +113,8 @@ TEST_P(DemPhysics, ContactRelaxesToTheJkrGapAndStaysThereUnderShear) {
       // Tolerance 1% of the gap (3 pm): the hydrodynamic load on the doublet is O(1)
       // internal force units against F_adh = 2.35e5, so the load shifts h(F) by < 1e-5
       // relative; what remains is the integrator's O(h^2) bond-chord residual.
-      EXPECT_NEAR(gap(sys, 0, 1), kJkrZeroLoadGap, 0.01 * std::abs(kJkrZeroLoadGap)) << pop << " after " << 2.5 * (k + 1);
+      EXPECT_NEAR(gap(sys, 0, 1), kJkrZeroLoadGap, 0.01 * std::abs(kJkrZeroLoadGap))
+          << pop << " after " << 2.5 * (k + 1);
     }
   }
 }
@@ -243,8 +244,9 @@ TEST(DemPhysics, OutcomeClassificationOnConstructedGraphs) {
   std::string oc;
   // Split: i loses its bond 1-2.
   auto split = sys;
-  split.bonds.erase(std::remove_if(split.bonds.begin(), split.bonds.end(), [](const Bond& b) { return b.p == 1 && b.q == 2; }),
-                    split.bonds.end());
+  split.bonds.erase(
+      std::remove_if(split.bonds.begin(), split.bonds.end(), [](const Bond& b) { return b.p == 1 && b.q == 2; }),
+      split.bonds.end());
   auto out = dem::split_components(split, &oc);
   EXPECT_EQ(oc, "split");
   EXPECT_EQ(out.size(), 3u);

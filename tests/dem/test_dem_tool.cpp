@@ -26,10 +26,11 @@ struct Dir {
 }  // namespace
 
 TEST(DemTool, StokesianEncounterWithTrajectory) {
-  Dir t("dem-tool", R"({"config_version": 1, "population": "B", "seed": 4, "system": {"n0": 6}, "dem": {"n_rot": 0.5}})");
-  auto r = run_tool("dem-encounter",
-                    "--quiet --config run.json --snapshot s0.h5 --event e0.json --out r0.h5 --trajectory r0.xyz --stride 50",
-                    t.d);
+  Dir t("dem-tool",
+        R"({"config_version": 1, "population": "B", "seed": 4, "system": {"n0": 6}, "dem": {"n_rot": 0.5}})");
+  auto r = run_tool(
+      "dem-encounter",
+      "--quiet --config run.json --snapshot s0.h5 --event e0.json --out r0.h5 --trajectory r0.xyz --stride 50", t.d);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto res = shearagg::read_encounter(t.d + "/r0.h5");
   EXPECT_EQ(res.model, "stokesian");
@@ -49,7 +50,10 @@ TEST(DemTool, StokesianEncounterWithTrajectory) {
   EXPECT_GE(frames, 2);
   EXPECT_EQ(lines, 4 * frames);
   // The result feeds population-update.
-  EXPECT_EQ(run_tool("population-update", "--config run.json --snapshot s0.h5 --event e0.json --encounter r0.h5 --out s1.h5", t.d).code, 0);
+  EXPECT_EQ(run_tool("population-update",
+                     "--config run.json --snapshot s0.h5 --event e0.json --encounter r0.h5 --out s1.h5", t.d)
+                .code,
+            0);
   // Single-aggregate mode on an aggregate of the new snapshot.
   const auto pop = shearagg::read_population(t.d + "/s1.h5");
   const std::int64_t id = pop.aggregates[0].id;

@@ -125,8 +125,8 @@ TEST(Trajectory, XdmfPairReadsBack) {
   std::vector<hsize_t> shape;
   const auto x = last.read_doubles("position", &shape);
   EXPECT_EQ(shape, (std::vector<hsize_t>{3, 3}));
-  EXPECT_DOUBLE_EQ(x[3], 1e-6);    // particle 1 at x = 2 a
-  EXPECT_DOUBLE_EQ(x[8], -2e-6);   // particle 2 at z = -4 a
+  EXPECT_DOUBLE_EQ(x[3], 1e-6);   // particle 1 at x = 2 a
+  EXPECT_DOUBLE_EQ(x[8], -2e-6);  // particle 2 at z = -4 a
   EXPECT_EQ(last.read_ints("bonds"), (std::vector<std::int64_t>{1, 1, 0}));
   // One grid per frame, data referenced relative to the XDMF file.
   const std::string xdmf = slurp(d + "/t.xdmf");

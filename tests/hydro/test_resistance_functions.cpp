@@ -37,7 +37,8 @@ TEST(ResistanceFunctions, ExactTableFarRange) {
     const int w = r.v[2] > 0.5 ? 1 : 0;
     for (int f = 0; f < kFamilies; ++f) {
       const double ref = r.v[3 + f], v = exact_resistance(static_cast<Family>(f), w, s);
-      EXPECT_LE(std::abs(v - ref), 1e-4 * std::abs(ref)) << family_name(static_cast<Family>(f)) << (w ? "12" : "11") << " s=" << s;
+      EXPECT_LE(std::abs(v - ref), 1e-4 * std::abs(ref))
+          << family_name(static_cast<Family>(f)) << (w ? "12" : "11") << " s=" << s;
       ++n;
     }
   }
@@ -56,7 +57,8 @@ TEST(ResistanceFunctions, ExactTableNearRangeABC) {
     for (int f = 0; f < kFamilies; ++f) {
       if (!is_family(f, {Family::XA, Family::YA, Family::YB, Family::XC, Family::YC})) continue;
       const double ref = r.v[3 + f], v = exact_resistance(static_cast<Family>(f), w, s);
-      EXPECT_LE(std::abs(v - ref), 1e-3 * std::abs(ref)) << family_name(static_cast<Family>(f)) << (w ? "12" : "11") << " s=" << s;
+      EXPECT_LE(std::abs(v - ref), 1e-3 * std::abs(ref))
+          << family_name(static_cast<Family>(f)) << (w ? "12" : "11") << " s=" << s;
       ++n;
     }
   }
@@ -132,7 +134,8 @@ TEST(ResistanceFunctions, NearFieldAsymptoticForms) {
 // coefficients (otherwise r_K ~ c_K, i.e. O(1)).
 TEST(ResistanceFunctions, RemainderTailIsSmall) {
   for (int f = 0; f < kFamilies; ++f)
-    for (int w = 0; w < 2; ++w) EXPECT_LT(remainder_tail(static_cast<Family>(f), w), 5e-4) << family_name(static_cast<Family>(f));
+    for (int w = 0; w < 2; ++w)
+      EXPECT_LT(remainder_tail(static_cast<Family>(f), w), 5e-4) << family_name(static_cast<Family>(f));
 }
 
 // Lubrication (d-form) = exact - two-body far field, against the reference d-table.

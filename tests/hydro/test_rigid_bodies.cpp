@@ -214,7 +214,8 @@ TEST(GroupedFarField, ExactCouplingUnderRelativeMotion) {
   std::vector<Vec3> x = s.x;
   for (int k : s.groups[0]) x[k] = Q * s.x[k] + Vec3(0.2, 0.1, -0.3);
   const Mat3 Q1 = Eigen::AngleAxisd(0.3, Vec3(0, 0, 1)).toRotationMatrix();
-  for (int k : s.groups[1]) x[k] = Q * (Q1 * (s.x[k] - s.x[s.groups[1][0]]) + s.x[s.groups[1][0]]) + Vec3(0.1, 0.3, -0.2);
+  for (int k : s.groups[1])
+    x[k] = Q * (Q1 * (s.x[k] - s.x[s.groups[1][0]]) + s.x[s.groups[1][0]]) + Vec3(0.1, 0.3, -0.2);
   for (size_t i = 0; i < x.size(); ++i)
     for (size_t j = i + 1; j < x.size(); ++j) ASSERT_GT((x[j] - x[i]).norm(), 2.0 - 1e-9);
   grouped.set_positions(x);

@@ -101,7 +101,8 @@ TEST(TwoSpheres, LambMobilityTable) {
       if (ref == 0.0) {
         EXPECT_LT(std::abs(mine(k)), 1e-9) << c << " s=" << s << " entry " << k;
       } else {
-        EXPECT_LE(std::abs(mine(k) - ref), 1e-3 * std::abs(ref)) << c << " s=" << s << " entry " << k << " mine " << mine(k) << " ref " << ref;
+        EXPECT_LE(std::abs(mine(k) - ref), 1e-3 * std::abs(ref))
+            << c << " s=" << s << " entry " << k << " mine " << mine(k) << " ref " << ref;
       }
       ++checked;
     }

@@ -56,8 +56,9 @@ static void BM_ScheduleAndUpdateProcesses(benchmark::State& state) {
   Setup& s = setup();
   const std::string t = SHEARAGG_TOOL_DIR;
   const std::string sched = "cd " + s.dir + " && " + t + "/mc-schedule --config run.json --snapshot s.h5 --out e.json";
-  const std::string upd = "cd " + s.dir + " && " + t +
-                          "/population-update --config run.json --snapshot s.h5 --event e.json --encounter r.h5 --out s1.h5";
+  const std::string upd =
+      "cd " + s.dir + " && " + t +
+      "/population-update --config run.json --snapshot s.h5 --event e.json --encounter r.h5 --out s1.h5";
   for (auto _ : state) {
     run(sched);
     run(upd);

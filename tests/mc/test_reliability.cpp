@@ -3,11 +3,11 @@
 // 7, corrupted files are refused (exit 3) and never crash a tool, bad numbers and
 // bounds get a named error, stokes-probe names file and key, root scale attributes
 // carry units, encounter results are byte-identical for identical inputs.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
-#include <fcntl.h>
 
 #include <filesystem>
 #include <fstream>
@@ -123,8 +123,9 @@ TEST_F(Reliability, EncounterResultThatDoesNotBelongIsRefused) {
   const EncounterResult good = read_encounter(p("r.h5"));
   ASSERT_EQ(good.aggregates.size(), 1u);
   ASSERT_GE(good.aggregates[0].size(), 4);
-  ASSERT_EQ(run_tool("population-update", "--config run.json --snapshot s.h5 --event e.json --encounter r.h5 --out ok.h5",
-                     dir).code,
+  ASSERT_EQ(run_tool("population-update",
+                     "--config run.json --snapshot s.h5 --event e.json --encounter r.h5 --out ok.h5", dir)
+                .code,
             0)
       << "the genuine result is accepted";
   fs::remove(p("ok.h5"));
@@ -274,7 +275,8 @@ TEST_F(Reliability, FailedWriteLeavesNothingAndExits7) {
       {"population-update",
        {"--config", "run.json", "--snapshot", "s.h5", "--event", "e.json", "--encounter", "r.h5", "--out", "o.h5"},
        "o.h5"},
-      {"dem-encounter", {"--config", "run.json", "--snapshot", "s.h5", "--event", "e.json", "--out", "o.h5", "--quiet"},
+      {"dem-encounter",
+       {"--config", "run.json", "--snapshot", "s.h5", "--event", "e.json", "--out", "o.h5", "--quiet"},
        "o.h5"},
       {"mc-schedule", {"--config", "run.json", "--snapshot", "s.h5", "--out", "o.json"}, "o.json"},
   };
@@ -301,8 +303,8 @@ TEST_F(Reliability, ByteFlippedSnapshotIsRefusedOrHarmlessNeverACrash) {
   const std::string good = bytes_of(p("s.h5"));
   ASSERT_EQ(run_tool("mc-schedule", "--config run.json --snapshot s.h5 --out ref.json", dir).code, 0);
   const std::string ref = bytes_of(p("ref.json"));
-  const FlipCounts n = flip_and_check(good, 300, 0x5a, "mc-schedule", "--config run.json --snapshot c.h5 --out c.json",
-                                      "c.json", ref);
+  const FlipCounts n =
+      flip_and_check(good, 300, 0x5a, "mc-schedule", "--config run.json --snapshot c.h5 --out c.json", "c.json", ref);
   EXPECT_GT(n.refused, 0);
   RecordProperty("accepted", n.accepted);
   RecordProperty("refused", n.refused);
@@ -389,8 +391,8 @@ TEST_F(Reliability, BadNumbersAndUnboundedWorkGetANamedError) {
                  "x.json");
   expect_failure("mc-schedule", with(R"({"config_version": 1, "system": {"n0": 20000}})"), 4,
                  {"bad.json", "system.n0", "10000"}, "x.json");
-  expect_failure("mc-schedule", with(R"({"config_version": 1, "seed": 1, "seed": 2})"), 4, {"bad.json", "seed", "duplicate"},
-                 "x.json");
+  expect_failure("mc-schedule", with(R"({"config_version": 1, "seed": 1, "seed": 2})"), 4,
+                 {"bad.json", "seed", "duplicate"}, "x.json");
   expect_failure("mc-schedule", with(R"({"config_version": 1, "system": {"n0": 20, "n0": 30}})"), 4,
                  {"bad.json", "system.n0", "duplicate"}, "x.json");
   // Event: out of range number, duplicate key, absurd size.
@@ -413,8 +415,9 @@ TEST_F(Reliability, BadNumbersAndUnboundedWorkGetANamedError) {
   write_population(p("z.h5"), pop);
   expect_failure("mc-schedule", "--config run.json --snapshot z.h5 --out x.json", 3, {"z.h5", "@n0"}, "x.json");
   // Unbounded work: --duration beyond the named limit is a usage error.
-  expect_failure("dem-encounter", "--config run.json --snapshot s.h5 --event e.json --out x.h5 --model stokesian "
-                                  "--duration 1e9",
+  expect_failure("dem-encounter",
+                 "--config run.json --snapshot s.h5 --event e.json --out x.h5 --model stokesian "
+                 "--duration 1e9",
                  2, {"--duration", "limit"}, "x.h5");
 }
 
@@ -461,9 +464,8 @@ TEST_F(Reliability, RootScaleAttributesCarryUnits) {
   for (const char* f : {"s.h5", "r.h5"}) {
     hid_t file = H5Fopen(p(f).c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     ASSERT_GE(file, 0);
-    for (const auto& [name, unit] :
-         std::vector<std::pair<std::string, std::string>>{{"radius_unit", "m"}, {"shear_rate_unit", "1/s"},
-                                                          {"viscosity_unit", "Pa s"}}) {
+    for (const auto& [name, unit] : std::vector<std::pair<std::string, std::string>>{
+             {"radius_unit", "m"}, {"shear_rate_unit", "1/s"}, {"viscosity_unit", "Pa s"}}) {
       SCOPED_TRACE(std::string(f) + " " + name);
       ASSERT_GT(H5Aexists(file, name.c_str()), 0);
       hid_t a = H5Aopen(file, name.c_str(), H5P_DEFAULT);

@@ -20,14 +20,17 @@ using namespace shearagg;
 namespace {
 
 struct Observed {
-  double n_total;              // c/c0 of all aggregates
-  std::map<int, double> n_k;   // c_k/c0 by size
+  double n_total;             // c/c0 of all aggregates
+  std::map<int, double> n_k;  // c_k/c0 by size
 };
 
 // Runs one MC realization to dimensionless time tau = K0 c0 t and returns c/c0.
 Observed run_to(const std::string& kernel, double tau, int n0, std::uint64_t seed) {
-  nlohmann::json d = {{"config_version", 1}, {"seed", seed}, {"system", {{"n0", n0}}},
-                      {"mc", {{"kernel", kernel}, {"kernel_coefficient", 1e-15}}}, {"dem", {{"model", "merge"}}}};
+  nlohmann::json d = {{"config_version", 1},
+                      {"seed", seed},
+                      {"system", {{"n0", n0}}},
+                      {"mc", {{"kernel", kernel}, {"kernel_coefficient", 1e-15}}},
+                      {"dem", {{"model", "merge"}}}};
   const RunConfig cfg = parse_config(d, "test");
   Population pop = mc::initial_population(cfg);
   const double c0 = n0 / pop.delta_v;
@@ -71,7 +74,8 @@ Stat ensemble(int runs, F f) {
 // N_a >= 0.75 N0 / 2 between doublings, bounded here by 2/N0 of the value.
 void expect_match(const Stat& s, double exact, int n0, const std::string& what) {
   const double tol = 4 * s.sem + 2.0 / n0 * exact;
-  if (std::getenv("SHEARAGG_VERBOSE")) std::printf("%s: %.5f +- %.5f exact %.5f tol %.5f\n", what.c_str(), s.mean, s.sem, exact, tol);
+  if (std::getenv("SHEARAGG_VERBOSE"))
+    std::printf("%s: %.5f +- %.5f exact %.5f tol %.5f\n", what.c_str(), s.mean, s.sem, exact, tol);
   EXPECT_NEAR(s.mean, exact, tol) << what << ": mean " << s.mean << " +- " << s.sem;
 }
 

@@ -45,9 +45,9 @@ struct Chain {
       ASSERT_EQ(a.code, 0) << a.err;
       auto b = run_tool("dem-encounter", "--config run.json --snapshot " + s + " --event " + e + " --out " + r, dir);
       ASSERT_EQ(b.code, 0) << b.err;
-      auto c = run_tool("population-update",
-                        "--config run.json --snapshot " + s + " --event " + e + " --encounter " + r + " --out " + s1,
-                        dir);
+      auto c =
+          run_tool("population-update",
+                   "--config run.json --snapshot " + s + " --event " + e + " --encounter " + r + " --out " + s1, dir);
       ASSERT_EQ(c.code, 0) << c.err;
     }
   }
@@ -168,8 +168,9 @@ TEST_F(BadInput, OutputThatIsAnInputIsRefusedAndTheInputKept) {
       {"mc-schedule", "--config run.json --snapshot s0.h5 --out ./s0.h5"},
       {"mc-schedule", "--config run.json --snapshot s0.h5 --out run.json"},
       {"population-update", "--config run.json --snapshot s0.h5 --event e0.json --encounter r0.h5 --out r0.h5"},
-      {"population-update", "--config run.json --snapshot s0.h5 --event e0.json --encounter r0.h5 --out s1.h5 "
-                            "--history-csv e0.json"},
+      {"population-update",
+       "--config run.json --snapshot s0.h5 --event e0.json --encounter r0.h5 --out s1.h5 "
+       "--history-csv e0.json"},
       {"dem-encounter", "--config run.json --snapshot s0.h5 --event e0.json --out e0.json"},
       {"dem-encounter", "--config run.json --snapshot s0.h5 --event e0.json --out r9.h5 --trajectory ../" +
                             fs::path(dir).filename().string() + "/s0.h5"},
@@ -181,7 +182,8 @@ TEST_F(BadInput, OutputThatIsAnInputIsRefusedAndTheInputKept) {
   for (const auto& c : cases) {
     const auto r = run_tool(c.tool, c.args, dir);
     EXPECT_EQ(r.code, 2) << c.tool << " " << c.args << ": " << r.err;
-    EXPECT_TRUE(r.err.find("is the input file") != std::string::npos || r.err.find("are the same file") != std::string::npos)
+    EXPECT_TRUE(r.err.find("is the input file") != std::string::npos ||
+                r.err.find("are the same file") != std::string::npos)
         << r.err;
     EXPECT_EQ(r.err.rfind(std::string(c.tool) + ": ", 0), 0u) << r.err;
   }
@@ -195,8 +197,8 @@ TEST_F(BadInput, DemEncounterRefusesAStrideOrDurationItWouldReplace) {
   // Regression: --stride <= 0 silently became 1, --duration nan silently meant E20,
   // --duration inf ran forever. Each is a usage error naming the option; no output.
   const std::string base = "--config run.json --snapshot s0.h5 --event e0.json --out r1.h5 --trajectory t1.xyz ";
-  for (const std::string bad : {"--stride 0", "--stride -3", "--duration nan", "--duration inf", "--duration -1",
-                                "--duration 0"}) {
+  for (const std::string bad :
+       {"--stride 0", "--stride -3", "--duration nan", "--duration inf", "--duration -1", "--duration 0"}) {
     expect_failure("dem-encounter", base + bad, 2, {bad.substr(0, bad.find(' '))}, "r1.h5");
     EXPECT_FALSE(fs::exists(dir + "/t1.xyz")) << bad;
   }
@@ -216,8 +218,9 @@ TEST_F(BadInput, TruncatedHdf5File) {
 
 TEST_F(BadInput, NotAnHdf5File) {
   std::ofstream(dir + "/text.h5") << "this is not HDF5\n";
-  expect_failure("population-update", "--config run.json --snapshot text.h5 --event e0.json --encounter r0.h5 --out s1.h5",
-                 3, {"text.h5", "not an HDF5 file"}, "s1.h5");
+  expect_failure("population-update",
+                 "--config run.json --snapshot text.h5 --event e0.json --encounter r0.h5 --out s1.h5", 3,
+                 {"text.h5", "not an HDF5 file"}, "s1.h5");
 }
 
 TEST_F(BadInput, WrongFormatVersion) {
@@ -269,15 +272,20 @@ TEST_F(BadInput, EncounterThatDoesNotMatchTheEvent) {
   ASSERT_EQ(run_tool("population-update", "--init --config other.json --out o0.h5", dir).code, 0);
   ASSERT_EQ(run_tool("mc-schedule", "--config other.json --snapshot o0.h5 --out oe0.json", dir).code, 0);
   // The other event with this run's snapshot and encounter: refused (exit 6, mismatch).
-  expect_failure("population-update", "--config run.json --snapshot s0.h5 --event oe0.json --encounter r0.h5 --out s1.h5",
-                 6, {"oe0.json", "config_digest"}, "s1.h5");
+  expect_failure("population-update",
+                 "--config run.json --snapshot s0.h5 --event oe0.json --encounter r0.h5 --out s1.h5", 6,
+                 {"oe0.json", "config_digest"}, "s1.h5");
   // A snapshot from another configuration is refused by every tool.
   expect_failure("mc-schedule", "--config run.json --snapshot o0.h5 --out x.json", 6, {"o0.h5", "configuration"},
                  "x.json");
   // Applying an encounter twice (the snapshot has moved on) is refused.
-  ASSERT_EQ(run_tool("population-update", "--config run.json --snapshot s0.h5 --event e0.json --encounter r0.h5 --out s1.h5", dir).code, 0);
-  expect_failure("population-update", "--config run.json --snapshot s1.h5 --event e0.json --encounter r0.h5 --out s2.h5",
-                 6, {"event 0"}, "s2.h5");
+  ASSERT_EQ(run_tool("population-update",
+                     "--config run.json --snapshot s0.h5 --event e0.json --encounter r0.h5 --out s1.h5", dir)
+                .code,
+            0);
+  expect_failure("population-update",
+                 "--config run.json --snapshot s1.h5 --event e0.json --encounter r0.h5 --out s2.h5", 6, {"event 0"},
+                 "s2.h5");
 }
 
 TEST_F(BadInput, MalformedEventJson) {

@@ -173,10 +173,18 @@ std::vector<sm::FitAggregate> sizes(std::initializer_list<int> ps, std::int64_t 
 TEST(MorphologyFitInputs, SelectsBySizeAndEventInCanonicalOrder) {
   auto fill = [](sm::FitInputs& in, bool reversed) {
     std::vector<std::function<void()>> calls = {
-        [&] { in.add("a.csv", "B", "r1", 100, sizes({3, 8, 12})); },
-        [&] { in.add("b.csv", "B", "r1", 150, sizes({20, 30})); },
-        [&] { in.add("c.csv", "B", "r2", 200, sizes({9, 2}, 5)); },
-        [&] { in.add("d.csv", "", "r1", 200, sizes({1, 40})); },
+        [&] {
+          in.add("a.csv", "B", "r1", 100, sizes({3, 8, 12}));
+        },
+        [&] {
+          in.add("b.csv", "B", "r1", 150, sizes({20, 30}));
+        },
+        [&] {
+          in.add("c.csv", "B", "r2", 200, sizes({9, 2}, 5));
+        },
+        [&] {
+          in.add("d.csv", "", "r1", 200, sizes({1, 40}));
+        },
     };
     if (reversed) std::reverse(calls.begin(), calls.end());
     for (auto& c : calls) c();

@@ -25,7 +25,7 @@ namespace tg = shearagg::morphology::testgeo;
 namespace {
 
 constexpr double kRel = 1e-12;
-#define EXPECT_REL(a, b) EXPECT_NEAR((a), double(b), kRel * std::max(1.0, std::abs(double(b))))
+#define EXPECT_REL(a, b) EXPECT_NEAR((a), double(b), kRel* std::max(1.0, std::abs(double(b))))
 
 sm::AggregateMorphology run(const Aggregate& a) { return sm::analyze_aggregate(a, {}, "test"); }
 
@@ -74,8 +74,10 @@ TEST(MorphologyMeasures, StraightChain) {
     EXPECT_EQ(m.n_bonds, P - 1);
     EXPECT_REL(m.mean_coordination, 2.0 * (P - 1) / P);
     EXPECT_EQ(m.n_chains, P - 2);
-    if (P >= 3) EXPECT_REL(m.mean_theta_deg, 180.0);
-    else EXPECT_TRUE(std::isnan(m.mean_theta_deg));
+    if (P >= 3)
+      EXPECT_REL(m.mean_theta_deg, 180.0);
+    else
+      EXPECT_TRUE(std::isnan(m.mean_theta_deg));
     const double a1 = std::sqrt(1.0 + 5.0 * (P * P - 1) / 3.0);
     EXPECT_REL(m.semi_axes[0], a1);
     EXPECT_REL(m.semi_axes[1], 1.0);
@@ -208,8 +210,7 @@ TEST(MorphologyMeasures, InvariantUnderRotationTranslationPermutation) {
     a.bonds = sm::detect_bonds(a.x, 0.01);
     const auto ref = run(a);
 
-    const Eigen::Matrix3d R =
-        (Eigen::AngleAxisd(0.7 + seed, Vec3(1, 2, -0.5 * seed).normalized())).toRotationMatrix();
+    const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.7 + seed, Vec3(1, 2, -0.5 * seed).normalized())).toRotationMatrix();
     const Vec3 t(123.4, -56.7, 89.01);
     Aggregate b = a;
     for (auto& x : b.x) x = R * x + t;

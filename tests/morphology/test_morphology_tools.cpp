@@ -25,8 +25,7 @@ class TempDir {
  public:
   TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("shearagg_morph_" + std::to_string(::getpid()) + "_" + info->name());
+    path_ = fs::temp_directory_path() / ("shearagg_morph_" + std::to_string(::getpid()) + "_" + info->name());
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -336,7 +335,8 @@ TEST(MorphologyTools, AnalyzeAndFitReadSnapshots) {
     shearagg::write_population(f, pop);
     snaps.push_back(f);
   }
-  const ToolRun an = run("analyze-morphology", "'" + snaps[0] + "' --json '" + (d / "a.json") + "' --stats '" + (d / "s.json") + "'", d);
+  const ToolRun an = run("analyze-morphology",
+                         "'" + snaps[0] + "' --json '" + (d / "a.json") + "' --stats '" + (d / "s.json") + "'", d);
   ASSERT_EQ(an.code, 0) << an.err;
   const auto j = nlohmann::json::parse(slurp(d / "a.json"));
   EXPECT_EQ(j["source"]["kind"], "snapshot");
@@ -349,7 +349,8 @@ TEST(MorphologyTools, AnalyzeAndFitReadSnapshots) {
   EXPECT_EQ(ch["P"], 4);
   EXPECT_NEAR(ch["R_a"].get<double>(), 4.0, 1e-9);  // 1e-9: SI round trip through the file
   EXPECT_NEAR(ch["mean_coordination"].get<double>(), 1.5, 1e-15);
-  const ToolRun fit = run("fit-fractal", "'" + snaps[0] + "' '" + snaps[1] + "' -o '" + (d / "fit.json") + "' --bootstrap 50", d);
+  const ToolRun fit =
+      run("fit-fractal", "'" + snaps[0] + "' '" + snaps[1] + "' -o '" + (d / "fit.json") + "' --bootstrap 50", d);
   ASSERT_EQ(fit.code, 0) << fit.err;
   const auto f = nlohmann::json::parse(slurp(d / "fit.json"));
   EXPECT_EQ(f["n_aggregates"], 12);  // 6 trees with P >= 8 in each snapshot; the chain of 4 is too small

@@ -63,13 +63,13 @@ TEST(HistoryCsv, HasTheDocumentedColumnsAndSiValuesThatReadBackExactly) {
   EXPECT_EQ(r[0], "0");
   EXPECT_EQ(r[1], "1");
   // Numbers are written in their shortest round-trip form: they read back bit for bit.
-  EXPECT_EQ(std::stod(r[2]), 0.3 * p.units.time);            // s
-  EXPECT_EQ(std::stod(r[3]), 0.3);                           // gammadot t
+  EXPECT_EQ(std::stod(r[2]), 0.3 * p.units.time);  // s
+  EXPECT_EQ(std::stod(r[3]), 0.3);                 // gammadot t
   EXPECT_EQ(r[4], "3");
-  EXPECT_EQ(std::stod(r[5]), 1e6 * p.units.volume());        // m^3
+  EXPECT_EQ(std::stod(r[5]), 1e6 * p.units.volume());  // m^3
   EXPECT_EQ(std::stod(r[6]), 4.0 / 3);
-  EXPECT_EQ(std::stod(r[7]), 2.7 * p.units.length);          // m
-  EXPECT_EQ(std::stod(r[8]), 2.7);                           // a
+  EXPECT_EQ(std::stod(r[7]), 2.7 * p.units.length);  // m
+  EXPECT_EQ(std::stod(r[8]), 2.7);                   // a
   EXPECT_EQ(std::stod(r[9]), 2.0 / 3);
   EXPECT_EQ(std::stod(r[10]), 1.0 / 3);
   EXPECT_EQ(r[11], "1");

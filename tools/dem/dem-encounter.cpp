@@ -79,8 +79,8 @@ int main(int argc, char** argv) {
       if (aggregate < 0 || opt.duration < 0)
         fail(ErrorKind::Usage, "--single needs --aggregate-id ID and --duration T");
       if (opt.duration > dem::kMaxEncounterDuration)
-        fail(ErrorKind::Usage, "--duration exceeds the limit of " + std::to_string(dem::kMaxEncounterDuration) +
-                                   " (1/gammadot)");
+        fail(ErrorKind::Usage,
+             "--duration exceeds the limit of " + std::to_string(dem::kMaxEncounterDuration) + " (1/gammadot)");
       EncounterResult r = dem::simulate_single(pop, aggregate, opt.duration, cfg, dem::settings_for(cfg, opt));
       r.config_digest = cfg.digest;
       dem::strip_wall_time(r);

@@ -13,7 +13,8 @@
 int main(int argc, char** argv) {
   CLI::App app{
       "stokes-probe: velocities, angular velocities, stresslets and rigid-group motion of N equal spheres in the "
-      "shear u = gammadot y e_z (FTS Stokesian dynamics, docs/model.md section 3). Input JSON keys: positions (required), "
+      "shear u = gammadot y e_z (FTS Stokesian dynamics, docs/model.md section 3). Input JSON keys: positions "
+      "(required), "
       "groups, forces, torques, shear_rate, params; see docs/hydro.md."};
   shearagg::add_standard_flags(app);
   std::string input = "-", output = "-";

@@ -2,8 +2,8 @@
 // make it by hand (--pair, --offset).
 #include "core/atomic_file.hpp"
 #include "core/config.hpp"
-#include "mc/monte_carlo.hpp"
 #include "handmade/handmade.hpp"
+#include "mc/monte_carlo.hpp"
 #include "population/snapshot_io.hpp"
 #include "tool_main.hpp"
 

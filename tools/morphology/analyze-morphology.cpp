@@ -26,19 +26,29 @@ int main(int argc, char** argv) {
   int ar_min = 5;
   std::int64_t event = -1;
   app.add_option("input", input, "input file (snapshot .h5, encounter .h5 or text aggregate list)")->required();
-  app.add_option("--format", fmt, "input format: auto | snapshot | encounter | text (default auto: by HDF5 signature and 'format' attribute)")
+  app.add_option(
+         "--format", fmt,
+         "input format: auto | snapshot | encounter | text (default auto: by HDF5 signature and 'format' attribute)")
       ->check(CLI::IsMember({"auto", "snapshot", "encounter", "text"}));
   app.add_option("--csv", csv, "per-aggregate table (CSV) to write");
   app.add_option("--json", json_out, "per-aggregate table (JSON) to write");
   app.add_option("--stats", stats_out, "snapshot statistics (JSON) to write");
-  auto* o_units = app.add_option("--units", units, "text input: coordinate unit if the file has no 'units' line: a (primary radius, default) | m")
-                      ->check(CLI::IsMember({"a", "m"}));
-  auto* o_radius = app.add_option("--radius", radius, "text input: primary radius a in metres if the file has no 'radius' line (needed for m; without it SI columns are empty)");
-  app.add_option("--bond-tol", bond_tol, "bond criterion for text input without bond lines: |x_p - x_q| <= 2a(1 + bond-tol); stored bonds may not be longer (default 0.01)");
-  app.add_option("--max-overlap", max_overlap, "input error if two centres are closer than 2a(1 - max-overlap) (default 0.05)");
+  auto* o_units =
+      app.add_option("--units", units,
+                     "text input: coordinate unit if the file has no 'units' line: a (primary radius, default) | m")
+          ->check(CLI::IsMember({"a", "m"}));
+  auto* o_radius = app.add_option("--radius", radius,
+                                  "text input: primary radius a in metres if the file has no 'radius' line (needed for "
+                                  "m; without it SI columns are empty)");
+  app.add_option("--bond-tol", bond_tol,
+                 "bond criterion for text input without bond lines: |x_p - x_q| <= 2a(1 + bond-tol); stored bonds may "
+                 "not be longer (default 0.01)");
+  app.add_option("--max-overlap", max_overlap,
+                 "input error if two centres are closer than 2a(1 - max-overlap) (default 0.05)");
   app.add_option("--ar-min-size", ar_min, "AR distribution over aggregates with P >= this (default 5)");
   app.add_option("--ar-bin-width", ar_bin, "AR histogram bin width, bins start at AR = 1 (default 0.1)");
-  auto* o_real = app.add_option("--realization", realization, "realization label written to the outputs (default: snapshot seed, else 'default')");
+  auto* o_real = app.add_option("--realization", realization,
+                                "realization label written to the outputs (default: snapshot seed, else 'default')");
   auto* o_event = app.add_option(
       "--event-index", event, "number of encounter events completed (default: from the snapshot, text -1 = unknown)");
   add_renamed_option(app, "--event",
@@ -53,7 +63,7 @@ int main(int argc, char** argv) {
     if (ar_min < 1) fail(ErrorKind::Usage, "--ar-min-size must be >= 1");
     if (!(ar_bin > 0.0 && ar_bin < 1e6)) fail(ErrorKind::Usage, "--ar-bin-width must be > 0");
     LoadOptions lo;
-    lo.format = fmt == "snapshot" ? InputFormat::Snapshot
+    lo.format = fmt == "snapshot"    ? InputFormat::Snapshot
                 : fmt == "encounter" ? InputFormat::Encounter
                 : fmt == "text"      ? InputFormat::Text
                                      : InputFormat::Auto;

@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
   add_renamed_option(app, "--output", "-o/--out");
   app.add_option("--min-size", min_size, "use aggregates with P >= this (default 8)");
   app.add_option("--every", every, "use inputs whose event count is a multiple of this (default 100; 0 = all inputs)");
-  app.add_option("--rg", rgdef, "radius of gyration: point (E21, point masses, default) | sphere (with 3/5 a^2 self-term)")
+  app.add_option("--rg", rgdef,
+                 "radius of gyration: point (E21, point masses, default) | sphere (with 3/5 a^2 self-term)")
       ->check(CLI::IsMember({"point", "sphere"}));
   app.add_option("--bootstrap", nboot, "bootstrap replicates (default 2000)");
   app.add_option("--seed", seed, "bootstrap seed (default 1)");
