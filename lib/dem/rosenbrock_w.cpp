@@ -96,7 +96,10 @@ const RosenbrockTableau& ros34pw2_tableau() {
     VecX b(4), bh(4);
     b << 2.4212380706095346e-01, -1.2232505839045147e+00, 1.5452602553351020e+00, 4.3586652150845900e-01;
     bh << 3.7810903145819369e-01, -9.6042292212423178e-02, 0.5, 2.1793326075422950e-01;
-    return RosenbrockTableau::from_classical("ROS34PW2", alpha, Gam, b, bh, 2);
+    RosenbrockTableau r = RosenbrockTableau::from_classical("ROS34PW2", alpha, Gam, b, bh, 2);
+    r.project_stage_chords = true;
+    r.smooth_far_field = true;
+    return r;
   }();
   return t;
 }
@@ -109,8 +112,9 @@ double RosenbrockW::attempt(double h, double t_end) {
 
 // One attempted step of size h; returns the next step size to try.
 double RosenbrockW::step(double h) {
+  using FarFieldUpdate = hydro::StokesianSystem::FarFieldUpdate;
   if (!hydro_current_) {
-    st_.hs.set_positions(st_.x);
+    st_.hs.set_positions(st_.x, tab_.smooth_far_field ? FarFieldUpdate::Turn : FarFieldUpdate::KeepOrTurn);
     R_ = st_.hs.R_FU();
     rfe_ = st_.hs.R_FE_E(1.0);
     st_.ff.evaluate(st_.x, st_.contacts, f_, &jac_);
@@ -147,15 +151,20 @@ double RosenbrockW::step(double h) {
     }
     const double frac = crossing_fraction(st_.ff, st_.contacts, st_.x, xs, 0.5 * st_.model.z0);
     if (frac < 1) return reject(h * std::max(0.02, 0.9 * frac), RejectCause::StageOverlap);
+    // The stiff JKR normal mode and the chord of a turning bond: either the stage point
+    // is put back on the bond lengths (projected stages, the exact force there) or the
+    // contact force is linearized at the straight stage point (ROS2); see
+    // linearize_contacts and docs/dem.md "Third-order W-method".
+    if (tab_.project_stage_chords) remove_bond_chords(xs);
     contact::ContactSet cs = st_.contacts;
     if (st_.model.springs) st_.ff.advance_springs(st_.x, xs, ths, cs);
     VecX fs;
     st_.ff.evaluate(xs, cs, fs);
-    linearize_contacts(xs, fs);
+    if (!tab_.project_stage_chords) linearize_contacts(xs, fs);
     // f(Y_i) = V(Y_i): the hydrodynamics is re-evaluated at the stage point (the
     // lubrication of a rotating contact must turn with the pair; a resistance frozen at
     // y_n would resist the rotation in the old normal direction).
-    st_.hs.set_positions(xs);
+    st_.hs.set_positions(xs, tab_.smooth_far_field ? FarFieldUpdate::TurnNoRebuild : FarFieldUpdate::KeepOrTurn);
     VecX rhs = st_.hs.solve_free(fs, 1.0).U_Omega;
     for (int j = 0; j < i; ++j) rhs += tab_.c[i][j] * v[static_cast<size_t>(j)];
     v[static_cast<size_t>(i)] = stage.solve(R_ * rhs);

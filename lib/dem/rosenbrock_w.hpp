@@ -5,11 +5,13 @@
 //                             Jacobian approximation, embedded first-order estimate;
 //   "implicit-ros34pw2"       ROS34PW2 (Rang & Angermann 2005, BIT 45:761): 4 stages,
 //                             L-stable, stiffly accurate, third order for any Jacobian
-//                             approximation, embedded second-order estimate. IN
-//                             DEVELOPMENT, not a configuration value (DemSettings only):
-//                             3-5x fewer steps but 2-2.4x the cost per attempt, and not
-//                             yet as close to the yardstick on whole encounters
-//                             (docs/dem.md "Third-order W-method").
+//                             approximation, embedded second-order estimate; its stage
+//                             points projected on the bond lengths and one smooth far
+//                             field per step. IN DEVELOPMENT, not a configuration value
+//                             (DemSettings only): converges as a third-order method,
+//                             but at equal accuracy not faster than ROS2 (2-2.4x fewer
+//                             steps on big aggregates at 2-2.4x the cost per step;
+//                             docs/dem.md "Third-order W-method").
 // Every stage solves with the same stage matrix A = R - gamma h sym(J_c): J_c the
 // analytic Jacobian of the colloidal forces, normal stiffness only for pairs in contact.
 // The hydrodynamics is re-evaluated at every stage point. The embedded error estimate is
@@ -38,6 +40,15 @@ struct RosenbrockTableau {
   std::vector<std::vector<double>> a, c;  // strictly lower triangular (row i: j < i)
   std::vector<double> m, e;
   int embedded_order = 0;  // order of the embedded solution: error ~ h^(q+1)
+  // How the integrator treats the stages of this method (docs/dem.md "Third-order
+  // W-method"). Both false: the contact force linearized at straight stage points and
+  // the far field by the default reuse rule, consistent to second order (ROS2). Both
+  // true (ROS34PW2): the stage points put back on the bond lengths (the chord of every
+  // turning bond removed, the exact force evaluated there), and the far field turned
+  // by the best fit at every evaluation and never rebuilt inside a step, so that every
+  // stage sees one smooth right-hand side.
+  bool project_stage_chords = false;
+  bool smooth_far_field = false;
 
   // From the classical coefficients (Hairer & Wanner, IV.7): alpha strictly lower
   // triangular, Gamma lower triangular with gamma on the diagonal, weights b and the

@@ -79,21 +79,29 @@ Eigen::Matrix3d best_rotation(const std::vector<Eigen::Vector3d>& x0, const std:
 }
 }  // namespace
 
-// Keep (the rotation in use still within the allowance), turn to the best-fit rotation
-// (within the allowance), or rebuild. Either way the far field in use differs from the
-// exact one by at most refresh_fraction in every pair vector.
+// The far field to use at x, by the policy of the call (FarFieldUpdate):
+// - KeepOrTurn: keep the rotation in use while it is within refresh_fraction, else turn
+//   to the best fit while that is, else rebuild;
+// - Turn: always turn to the best fit, rebuild when it is not within refresh_fraction;
+// - TurnNoRebuild: always turn to the best fit, never rebuild a valid far field.
+// Within refresh_fraction in every pair vector either way, except TurnNoRebuild, which
+// an integrator uses only between two calls that may rebuild (the stages of one step).
 StokesianSystem::FarFieldAction StokesianSystem::reuse_action(const std::vector<Eigen::Vector3d>& ref,
                                                               const std::vector<Eigen::Vector3d>& x, bool valid,
-                                                              const Eigen::Matrix3d& Q_in_use, Eigen::Matrix3d* Q) {
+                                                              const Eigen::Matrix3d& Q_in_use, FarFieldUpdate update,
+                                                              Eigen::Matrix3d* Q) {
   *Q = Q_in_use;
   if (!valid || ref.size() != x.size() || p_.refresh_fraction <= 0) return FarFieldAction::Rebuild;
-  const double keep = max_pair_change(ref, x, Q_in_use);
-  stats_.last_max_change = keep;
-  if (keep <= p_.refresh_fraction) return FarFieldAction::Keep;
+  if (update == FarFieldUpdate::KeepOrTurn) {
+    const double keep = max_pair_change(ref, x, Q_in_use);
+    stats_.last_max_change = keep;
+    if (keep <= p_.refresh_fraction) return FarFieldAction::Keep;
+  }
   *Q = best_rotation(ref, x);
   const double turned = max_pair_change(ref, x, *Q);
   stats_.last_max_change = turned;
-  return turned <= p_.refresh_fraction ? FarFieldAction::Rotate : FarFieldAction::Rebuild;
+  return turned <= p_.refresh_fraction || update == FarFieldUpdate::TurnNoRebuild ? FarFieldAction::Rotate
+                                                                                  : FarFieldAction::Rebuild;
 }
 
 void StokesianSystem::rotate_far_field(const Eigen::Matrix3d& Q) {
@@ -141,14 +149,14 @@ void StokesianSystem::set_groups(const std::vector<int>& group_of) {
   far_valid_ = false;
 }
 
-void StokesianSystem::set_positions(const std::vector<Eigen::Vector3d>& x) {
+void StokesianSystem::set_positions(const std::vector<Eigen::Vector3d>& x, FarFieldUpdate update) {
   validate(x);
   if (grouped_active() && x.size() == group_of_.size()) {
-    set_positions_grouped(x);
+    set_positions_grouped(x, update);
     return;
   }
   Eigen::Matrix3d Q;
-  const FarFieldAction act = reuse_action(x_ref_, x, far_valid_ && static_cast<int>(x.size()) == n_, Q_, &Q);
+  const FarFieldAction act = reuse_action(x_ref_, x, far_valid_ && static_cast<int>(x.size()) == n_, Q_, update, &Q);
   n_ = static_cast<int>(x.size());
   x_ = x;
   if (act == FarFieldAction::Rebuild) {
@@ -165,7 +173,7 @@ void StokesianSystem::set_positions(const std::vector<Eigen::Vector3d>& x) {
 // Two groups: the far field of g0 (reference frame, turned by G0Q_) and the exact
 // coupling to g1 by the Schur complement (set_groups). All blocks are computed in the
 // reference frame of g0, y = Q^T (x - c) + c_ref, and R_FU^inf is turned to the lab.
-void StokesianSystem::set_positions_grouped(const std::vector<Eigen::Vector3d>& x) {
+void StokesianSystem::set_positions_grouped(const std::vector<Eigen::Vector3d>& x, FarFieldUpdate update) {
   n_ = static_cast<int>(x.size());
   x_ = x;
   const int N0 = static_cast<int>(g0_.size()), N1 = static_cast<int>(g1_.size());
@@ -175,7 +183,7 @@ void StokesianSystem::set_positions_grouped(const std::vector<Eigen::Vector3d>& 
   for (int l = 0; l < N1; ++l) x1[l] = x[g1_[l]];
   // The reuse rule for g0 alone.
   Eigen::Matrix3d Q;
-  const FarFieldAction act = reuse_action(x0_ref_, x0, g0_valid_, G0Q_, &Q);
+  const FarFieldAction act = reuse_action(x0_ref_, x0, g0_valid_, G0Q_, update, &Q);
   const bool rebuild = act == FarFieldAction::Rebuild;
   if (act == FarFieldAction::Rotate) {
     G0Q_ = Q;

@@ -58,13 +58,24 @@ class StokesianSystem {
   // Rebuilds the far field unless the reuse criterion allows keeping it: with Q the
   // rotation that best maps the reference configuration onto the new one (Kabsch, about
   // the centroids), every pair vector must satisfy |r_ij - Q r_ij(ref)| <=
-  // refresh_fraction |r_ij(ref)| (the rotation in use is kept while that holds for it,
-  // and replaced by the best fit when not). The kept far field is turned by Q: the far-field
-  // grand mobility of a rigidly moved configuration is exactly the rotated one
-  // (M(Qx + t) = Q M(x) Q^T per particle, vectors by Q and stresslets by its 5 x 5
-  // representation), so a tumbling aggregate keeps its far field for as long as it
-  // stays rigid to within the fraction.
-  void set_positions(const std::vector<Eigen::Vector3d>& x);
+  // refresh_fraction |r_ij(ref)|. The kept far field is turned: the far-field grand
+  // mobility of a rigidly moved configuration is exactly the rotated one (M(Qx + t) =
+  // Q M(x) Q^T per particle, vectors by Q and stresslets by its 5 x 5 representation),
+  // so a tumbling aggregate keeps its far field for as long as it stays rigid to within
+  // the fraction. The policy `update`:
+  //   KeepOrTurn     the rotation in use is kept while the criterion holds for it, and
+  //                  replaced by the best fit when not (the far field in use jumps at
+  //                  every such turn: the default integrator's rule);
+  //   Turn           turned by the best fit at every call, so that between rebuilds the
+  //                  far field in use is a smooth function of the positions;
+  //   TurnNoRebuild  as Turn, but a valid far field is never rebuilt: for the stage
+  //                  points of one implicit step, whose right-hand side must be one
+  //                  smooth function (a rebuild or a turn between two stages is a jump
+  //                  that the error estimate takes for error; docs/dem.md "Smooth
+  //                  far-field reuse"); the next call that may rebuild applies the
+  //                  criterion again.
+  enum class FarFieldUpdate { KeepOrTurn, Turn, TurnNoRebuild };
+  void set_positions(const std::vector<Eigen::Vector3d>& x, FarFieldUpdate update = FarFieldUpdate::KeepOrTurn);
   // Forces a far-field rebuild at the next set_positions (or now if positions set).
   void invalidate_far_field();
 
@@ -133,10 +144,10 @@ class StokesianSystem {
   };
   void validate(const std::vector<Eigen::Vector3d>& x) const;
   enum class FarFieldAction { Keep, Rotate, Rebuild };
-  // Keep (the rotation in use still within refresh_fraction), Rotate (to the best fit,
-  // *Q) or Rebuild, for the far field of the reference positions `ref` (valid: built).
+  // Keep (the rotation in use), Rotate (to the best fit, *Q) or Rebuild, for the far
+  // field of the reference positions `ref` (valid: built), by the policy `update`.
   FarFieldAction reuse_action(const std::vector<Eigen::Vector3d>& ref, const std::vector<Eigen::Vector3d>& x,
-                              bool valid, const Eigen::Matrix3d& Q_in_use, Eigen::Matrix3d* Q);
+                              bool valid, const Eigen::Matrix3d& Q_in_use, FarFieldUpdate update, Eigen::Matrix3d* Q);
   void rotate_far_field(const Eigen::Matrix3d& Q);
   void build_far_field();
   void build_lubrication();
@@ -149,7 +160,7 @@ class StokesianSystem {
 
   // Two groups (set_groups).
   bool grouped_active() const { return !group_of_.empty() && !g1_.empty(); }
-  void set_positions_grouped(const std::vector<Eigen::Vector3d>& x);
+  void set_positions_grouped(const std::vector<Eigen::Vector3d>& x, FarFieldUpdate update);
   Eigen::VectorXd grouped_rfe(const Vec5& e_lab) const;
   std::vector<int> group_of_, g0_, g1_;  // g0_: the reused (larger) group
   std::vector<Eigen::Vector3d> x0_ref_;  // g0_ positions at its last rebuild

@@ -124,3 +124,38 @@ TEST(DemAgreement, DefaultIntegratorConvergesWithTheTolerance) {
     }
   }
 }
+
+// The third-order W-method (ROS34PW2, in development: DemSettings only) converges to the
+// solution of the default method, an independent integrator: monomer onto a dimer as
+// above, far field exact at every evaluation (far_field_refresh 0) so that only the
+// integrators differ, one tolerance throughout. Yardstick: ROS2 at tol 1e-8. The
+// deviation must shrink with the tolerance (measured 2026-12-18 with the stage points
+// projected on the bond lengths). The stage treatment is what this checks: with the
+// ROS2 linearization at straight stage points instead (project_stage_chords false)
+// the same runs end 0.196, 2.5e-2 and 4.2e-3 a away, and the last bound fails.
+TEST(DemAgreement, ThirdOrderMethodConvergesToTheDefaultMethodsSolution) {
+  const RunConfig cfg = dem_config("B", {{"hydrodynamics", {{"far_field_refresh", 0.0}}}});
+  auto base = make_system({Vec3(0, 0, -1), Vec3(0, 0, 1)}, {Vec3(0.4, 0.8, -3.8)}, true);
+  auto run = [&](const char* integrator, double tol) {
+    auto s = base;
+    dem::DemSettings st = dem::DemSettings::from_config(cfg);
+    st.integrator = integrator;
+    st.tol = tol;
+    st.yield_tol_factor = st.run_in_tol_factor = 1;
+    dem::simulate(s, 6.0, cfg, st);
+    return s;
+  };
+  const auto best = run("implicit", 1e-8);
+  double prev = 1e9;
+  for (double tol : {1e-4, 1e-5, 1e-6}) {
+    const auto s = run("implicit-ros34pw2", tol);
+    const double d = max_distance(s, best);
+    std::printf("ROS34PW2 tol %.0e: max |dx| vs ROS2 at tol 1e-8: %.3e a, bonds %zu\n", tol, d, s.bonds.size());
+    EXPECT_EQ(graph(s), graph(best)) << "tol " << tol;
+    // Measured 1.09e-2, 1.61e-3, 2.46e-4 a: 6.6-6.8x per decade of tol (the default
+    // method: 9-10x, docs/dem.md). At least 4x per decade, and 1e-3 a at tol 1e-6.
+    EXPECT_LT(4 * d, prev) << "too slow a convergence at tol " << tol;
+    prev = d;
+  }
+  EXPECT_LT(prev, 1e-3);
+}

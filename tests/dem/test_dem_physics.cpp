@@ -121,11 +121,8 @@ TEST_P(DemPhysics, ContactRelaxesToTheJkrGapAndStaysThereUnderShear) {
 
 TEST_P(DemPhysics, ANewContactRelaxesToTheJkrGapWithoutOvershoot) {
   SKIP_UNLESS_AFFORDABLE(2 * 0.05);
-  // Known to fail for the development integrator ROS34PW2 (measured 2026-12-17: min gap
-  // -6.4051e-4 a against the bound -6.4014e-4 a, 1.06 % past the zero-load gap): the
-  // secant stiffness lands a new contact on h_eq in ROS2's one implicit stage, not over
-  // four (docs/dem.md "Third-order W-method").
-  if (GetParam().development) GTEST_SKIP() << GetParam().name << " overshoots the JKR gap by 1.06 % (docs/dem.md)";
+  // (ROS34PW2 with the ROS2 stage linearization passed the bound by 1.06 %, measured
+  // 2026-12-17; with its stages projected on the bond lengths, 2026-12-18, it passes.)
   // A contact formed at gap 0 relaxes (overdamped, no inertia) monotonically to the JKR
   // zero-load gap: its gap must never pass below it. Allowance 1% of the gap (3 pm), as
   // above: the load of the flow shifts h(F) by < 1e-5 relative. (The tangent-stiffness

@@ -233,6 +233,47 @@ TEST(Structure, RotatedReuseIsExactForRigidMotion) {
   EXPECT_EQ(sys.reuse_stats().far_field_builds, 2);
 }
 
+// The reuse policies of set_positions (FarFieldUpdate). A rigid rotation by less than the
+// fraction: KeepOrTurn keeps the far field in its old orientation (an error of the order
+// of the angle in the far-field part), Turn and TurnNoRebuild turn it by the best fit, exact for a rigid
+// motion (1e-10 relative: see RotatedReuseIsExactForRigidMotion). A deformation beyond
+// the fraction: TurnNoRebuild does not rebuild (the stages of one step), the next Turn
+// call does.
+TEST(Structure, FarFieldUpdatePolicies) {
+  HydroParams p;
+  p.refresh_fraction = 0.01;
+  using U = StokesianSystem::FarFieldUpdate;
+  const auto x0 = random_cluster(6, 5);
+  const Eigen::Matrix3d Q = Eigen::AngleAxisd(0.004, V3(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
+  auto x = x0;
+  for (auto& v : x) v = Q * v;
+  StokesianSystem fresh(p);
+  fresh.set_positions(x);
+  const auto rel = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); };
+  for (U u : {U::KeepOrTurn, U::Turn, U::TurnNoRebuild}) {
+    StokesianSystem sys(p);
+    sys.set_positions(x0);
+    sys.set_positions(x, u);
+    EXPECT_EQ(sys.reuse_stats().far_field_builds, 1);
+    if (u == U::KeepOrTurn) {
+      // the far field still in x0's orientation: measured 4.5e-6 (R_FU is dominated by
+      // the exact self and lubrication terms), far above the round-off of a turned one
+      EXPECT_GT(rel(sys.R_FU(), fresh.R_FU()), 1e-7);
+    } else {
+      EXPECT_LT(rel(sys.R_FU(), fresh.R_FU()), 1e-10);
+    }
+  }
+  StokesianSystem sys(p);
+  sys.set_positions(x0);
+  auto y = x0;
+  y[3] += V3(0.2, 0, 0);  // beyond the fraction
+  sys.set_positions(y, U::TurnNoRebuild);
+  EXPECT_EQ(sys.reuse_stats().far_field_builds, 1);
+  EXPECT_GT(sys.reuse_stats().last_max_change, p.refresh_fraction);
+  sys.set_positions(y, U::Turn);
+  EXPECT_EQ(sys.reuse_stats().far_field_builds, 2);
+}
+
 TEST(BadInput, ErrorsNotCrashes) {
   StokesianSystem sys;
   EXPECT_THROW(sys.set_positions({}), shearagg::Error);
