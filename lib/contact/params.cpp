@@ -5,6 +5,7 @@
 
 #include "core/config.hpp"
 #include "core/error.hpp"
+#include "core/schema.hpp"
 
 namespace shearagg::contact {
 
@@ -17,47 +18,34 @@ namespace {
   fail(ErrorKind::Config, os.str());
 }
 
-void require_finite(const std::string& key, double v) {
-  if (!std::isfinite(v)) bad(key, "must be finite", v);
-}
-void require_positive(const std::string& key, double v) {
-  require_finite(key, v);
-  if (!(v > 0.0)) bad(key, "must be > 0", v);
-}
-void require_non_negative(const std::string& key, double v) {
-  require_finite(key, v);
-  if (!(v >= 0.0)) bad(key, "must be >= 0", v);
-}
-
 }  // namespace
 
 void ContactParams::validate() const {
-  require_non_negative("interactions.hamaker", hamaker);
-  require_positive("interactions.min_approach", min_approach);
-  require_positive("interactions.london_wavelength", london_wavelength);
-  if (std::isnan(vdw_cutoff) || !(vdw_cutoff > 0.0))
-    bad("interactions.vdw_cutoff", "must be > 0 (or +infinity / null for no cut-off)", vdw_cutoff);
-  require_positive("interactions.surface_energy", surface_energy);
-  require_positive("interactions.youngs_modulus", youngs_modulus);
-  require_finite("interactions.poisson_ratio", poisson_ratio);
-  if (poisson_ratio < 0.0 || poisson_ratio > 0.5)
-    bad("interactions.poisson_ratio", "must lie in [0, 0.5]", poisson_ratio);
-  require_non_negative("springs.k_t", k_t);
-  require_non_negative("springs.k_phi", k_phi);
-  require_positive("springs.xi_max", xi_max);
-  require_positive("springs.phi_max", phi_max);
-  if (yield != YieldRule::Reanchor && yield != YieldRule::Cap)
-    fail(ErrorKind::Config, "contact parameter 'springs.yield' has an unknown value");
-  if (population != PopulationModel::A && population != PopulationModel::B)
-    fail(ErrorKind::Config, "contact parameter 'population' has an unknown value");
+  // The parameters as the configuration document they come from, checked against the
+  // schema's types and ranges (the rest of the document takes the schema's defaults).
+  nlohmann::json doc = {
+      {"config_version", 1},
+      {"population", setting_name(population)},
+      {"interactions",
+       {{"hamaker", hamaker},
+        {"min_approach", min_approach},
+        {"london_wavelength", london_wavelength},
+        // +infinity is "no cut-off", the configuration's null.
+        {"vdw_cutoff",
+         vdw_cutoff == std::numeric_limits<double>::infinity() ? nlohmann::json() : nlohmann::json(vdw_cutoff)},
+        {"surface_energy", surface_energy},
+        {"youngs_modulus", youngs_modulus},
+        {"poisson_ratio", poisson_ratio}}},
+      {"springs",
+       {{"k_t", k_t}, {"k_phi", k_phi}, {"xi_max", xi_max}, {"phi_max", phi_max}, {"yield", setting_name(yield)}}}};
+  validate_and_fill(doc, config_schema(), "contact parameters");
 }
 
-YieldRule parse_yield_rule(const std::string& name, const std::string& key) {
-  if (const auto rule = setting_from_name<YieldRule>(name)) return *rule;
-  fail(ErrorKind::Config, "contact parameter '" + key + "' must be \"reanchor\" or \"cap\", got \"" + name + "\"");
+ContactParams ContactParams::schema_defaults() {
+  static const ContactParams d =
+      params_from_config(parse_config(nlohmann::json{{"config_version", 1}}, "the schema's defaults"));
+  return d;
 }
-
-const char* to_string(YieldRule rule) { return setting_name(rule); }
 
 ContactParams params_from_config(const RunConfig& c) {
   ContactParams p;
@@ -74,7 +62,6 @@ ContactParams params_from_config(const RunConfig& c) {
   p.xi_max = c.springs.xi_max;
   p.phi_max = c.springs.phi_max;
   p.yield = c.springs.yield;
-  p.validate();
   return p;
 }
 

@@ -24,38 +24,48 @@ namespace shearagg::contact {
 using shearagg::PopulationModel;
 using shearagg::YieldRule;
 
-// Every default is docs/model.md table 1 (the reference run).
+// No defaults and no ranges here: the schema (workflow/schemas/config.schema.json) is
+// their one source. A ContactParams is made from a validated configuration
+// (params_from_config) or from the schema's defaults (schema_defaults(), docs/model.md
+// table 1); a caller may change fields afterwards, and validate() (called by make_model)
+// checks them against the schema's ranges.
 struct ContactParams {
-  PopulationModel population = PopulationModel::A;  // config "population": "A" | "B"
+  PopulationModel population{};  // config "population": A | B
   // --- E9, retarded van der Waals (config "interactions.*") ---
-  double hamaker = 0.97e-20;          // A_H, J: Hamaker constant solid-liquid-solid ("hamaker", >= 0)
-  double min_approach = 0.165e-9;     // z0, m: minimum approach distance ("min_approach", > 0)
-  double london_wavelength = 100e-9;  // lambda, m: London wavelength of the retardation (> 0)
-  // Gap beyond which F_vdw is set to zero, m ("vdw_cutoff"; +infinity = no cut-off, the default;
+  double hamaker = kUnset;            // A_H, J: Hamaker constant solid-liquid-solid ("hamaker")
+  double min_approach = kUnset;       // z0, m: minimum approach distance ("min_approach")
+  double london_wavelength = kUnset;  // lambda, m: London wavelength of the retardation
+  // Gap beyond which F_vdw is set to zero, m ("vdw_cutoff"; +infinity = no cut-off,
   // config null). See docs/contact.md "Far tail".
-  double vdw_cutoff = std::numeric_limits<double>::infinity();
+  double vdw_cutoff = kUnset;
   // --- E10-E12, JKR ---
-  double surface_energy = 4.7e-3;  // gamma_s, J/m^2 ("surface_energy", > 0)
-  double youngs_modulus = 3.4e9;   // E, Pa: elastic modulus ("youngs_modulus", > 0)
-  double poisson_ratio = 0.5;      // nu, 1: Poisson ratio ("poisson_ratio", in [0, 0.5])
+  double surface_energy = kUnset;  // gamma_s, J/m^2 ("surface_energy")
+  double youngs_modulus = kUnset;  // E, Pa: elastic modulus ("youngs_modulus")
+  double poisson_ratio = kUnset;   // nu, 1: Poisson ratio ("poisson_ratio")
   // --- E13-E15, bond springs, population B only (config "springs.*") ---
-  double k_t = 1.85e-5;                   // N/m: tangential spring stiffness (>= 0)
-  double k_phi = 9.2e-18;                 // N m/rad: torsional spring stiffness (>= 0)
-  double xi_max = 50e-9;                  // m: maximal tangential spring elongation (> 0)
-  double phi_max = 0.10;                  // rad: maximal spring torsion (> 0)
-  YieldRule yield = YieldRule::Reanchor;  // "springs.yield": "reanchor" | "cap"
+  double k_t = kUnset;      // N/m: tangential spring stiffness
+  double k_phi = kUnset;    // N m/rad: torsional spring stiffness
+  double xi_max = kUnset;   // m: maximal tangential spring elongation
+  double phi_max = kUnset;  // rad: maximal spring torsion
+  YieldRule yield{};        // "springs.yield": reanchor | cap
 
-  // Throws Error(ErrorKind::Config) naming the offending key (e.g. "interactions.youngs_modulus")
-  // for a non-finite or out-of-range value.
+  // The schema's defaults: params_from_config of a configuration without keys.
+  static ContactParams schema_defaults();
+
+  // Throws Error(ErrorKind::Config) naming the offending key (e.g.
+  // "interactions.youngs_modulus") for a value outside the schema's type or range
+  // (non-finite included).
   void validate() const;
+
+ private:
+  // Not a value until filled: NaN fails validate() (so make_model) if a field is missed.
+  static constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+  ContactParams() {}  // user-provided, so not an aggregate: ContactParams{} does not compile
+  friend ContactParams params_from_config(const RunConfig& config);
 };
 
-// From the validated run configuration (core/config.hpp). Calls validate().
+// From the validated run configuration (core/config.hpp): the values as they are.
 ContactParams params_from_config(const RunConfig& config);
-
-// "reanchor" / "cap" <-> YieldRule; unknown names throw Error(Config) naming `key`.
-YieldRule parse_yield_rule(const std::string& name, const std::string& key = "springs.yield");
-const char* to_string(YieldRule rule);
 
 // The model in internal units (a = 1). All forces are in units of 6 pi mu a^2 gammadot,
 // lengths (gaps) in units of a, stiffnesses in force/a, torsional stiffness in force*a/rad.

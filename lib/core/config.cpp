@@ -75,7 +75,8 @@ RunConfig parse_config(json doc, const std::string& source) {
   c.springs = {b["k_t"], b["k_phi"], b["xi_max"], b["phi_max"],
                parse_setting<YieldRule>(b["yield"].get<std::string>(), source)};
   const json& h = doc["hydrodynamics"];
-  c.hydro = {h["lubrication_cutoff"], h["lubrication_range"], h["far_field_refresh"], h["far_field_coupling"]};
+  c.hydro = {h["lubrication_cutoff"], h["lubrication_range"], h["far_field_refresh"],
+             parse_setting<FarFieldCoupling>(h["far_field_coupling"].get<std::string>(), source)};
   const json& m = doc["mc"];
   c.mc = {m["eps_monomer"],
           m["eps_other"],
@@ -86,7 +87,7 @@ RunConfig parse_config(json doc, const std::string& source) {
           m["kernel_coefficient"]};
   const json& d = doc["dem"];
   c.dem = {parse_setting<DemModel>(d["model"].get<std::string>(), source),
-           d["integrator"],
+           parse_setting<DemIntegrator>(d["integrator"].get<std::string>(), source),
            d["dt_base"],
            d["n_rot"],
            d["abs_tol"],

@@ -43,10 +43,10 @@ struct SpringConfig {
 };
 
 struct HydroConfig {
-  double lubrication_cutoff;       // delta, m
-  double lubrication_range;        // m
-  double far_field_refresh;        // fraction
-  std::string far_field_coupling;  // "exact" | "reused" (docs/hydro.md "Two aggregates")
+  double lubrication_cutoff;            // delta, m
+  double lubrication_range;             // m
+  double far_field_refresh;             // fraction
+  FarFieldCoupling far_field_coupling;  // "reused" | "exact" (docs/hydro.md "Two aggregates")
 };
 
 struct McConfig {
@@ -60,9 +60,9 @@ struct McConfig {
 };
 
 struct DemConfig {
-  DemModel model;          // "stokesian" | "ballistic" | "merge"
-  std::string integrator;  // "implicit" | "explicit-paper"
-  double dt_base;          // s
+  DemModel model;            // "stokesian" | "ballistic" | "merge"
+  DemIntegrator integrator;  // "implicit" | "explicit-paper" (never a development value)
+  double dt_base;            // s
   double n_rot;
   double abs_tol;  // local error tolerance, units of a (rad for rotations)
   std::int64_t max_steps;

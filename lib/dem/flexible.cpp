@@ -24,7 +24,7 @@ FlexibleState::FlexibleState(EncounterSystem& sys_, const RunConfig& cfg_, const
       x(sys_.x),
       t(t0),
       traj(traj_) {
-  if (cfg.hydro.far_field_coupling == "exact") hs.set_groups(sys.origin);
+  if (cfg.hydro.far_field_coupling == FarFieldCoupling::Exact) hs.set_groups(sys.origin);
   contact::add_bonds(contacts, sys.bonds, 0, model);
   event_tol = s.event_tol > 0 ? s.event_tol : 0.1 * model.z0;
 }
@@ -82,28 +82,18 @@ void FlexibleState::finish(double wall_seconds) {
   rep.wall_seconds = wall_seconds;
 }
 
-namespace {
-// The flexible integrators by name (the value of dem.integrator).
-const char* const kFlexibleNames[] = {"implicit", "implicit-ros34pw2", "explicit-paper"};
-}  // namespace
-
-bool is_flexible_integrator(const std::string& name) {
-  for (const char* n : kFlexibleNames)
-    if (name == n) return true;
-  return false;
-}
-
-std::string flexible_integrator_names() {
-  std::string s;
-  for (const char* n : kFlexibleNames) s += (s.empty() ? "" : ", ") + std::string(n);
-  return s;
-}
-
-std::unique_ptr<FlexibleIntegrator> make_flexible_integrator(const std::string& name, FlexibleState& st) {
-  if (name == "implicit") return std::make_unique<RosenbrockW>(st, ros2_tableau());
-  if (name == "implicit-ros34pw2") return std::make_unique<RosenbrockW>(st, ros34pw2_tableau());
-  if (name == "explicit-paper") return std::make_unique<ExplicitPaper>(st);
-  fail(ErrorKind::Usage, "unknown flexible integrator '" + name + "' (" + flexible_integrator_names() + ")");
+std::unique_ptr<FlexibleIntegrator> make_flexible_integrator(DemIntegrator integrator, FlexibleState& st) {
+  switch (integrator) {
+    case DemIntegrator::Implicit:
+      return std::make_unique<RosenbrockW>(st, ros2_tableau());
+    case DemIntegrator::ImplicitRos34pw2:
+      return std::make_unique<RosenbrockW>(st, ros34pw2_tableau());
+    case DemIntegrator::ExplicitPaper:
+      return std::make_unique<ExplicitPaper>(st);
+    case DemIntegrator::Rigid:
+      break;
+  }
+  fail(ErrorKind::Usage, std::string("'") + setting_name(integrator) + "' is not a flexible integrator");
 }
 
 DemReport run_flexible(FlexibleState& st, FlexibleIntegrator& integrator, double duration) {

@@ -1,11 +1,12 @@
 // The flexible (particle-resolved) encounter engine of docs/model.md section 5 (E16-E20):
 // the state every flexible integrator advances, the integrator interface, and the loop
-// that drives one over an encounter. Each integrator is its own class:
-//   explicit_paper.hpp  "explicit-paper", explicit Euler with the E19 step (the yardstick
-//                       of the published method);
-//   rosenbrock_w.hpp    "implicit" (default), the Rosenbrock W-method ROS2, and
-//                       "implicit-ros34pw2", the third-order W-method ROS34PW2
-//                       (in development: DemSettings only, not a configuration value).
+// that drives one over an encounter. Each integrator is its own class (the values of
+// DemIntegrator, core/settings.hpp):
+//   explicit_paper.hpp  ExplicitPaper "explicit-paper", explicit Euler with the E19 step
+//                       (the yardstick of the published method);
+//   rosenbrock_w.hpp    Implicit "implicit" (default), the Rosenbrock W-method ROS2, and
+//                       ImplicitRos34pw2 "implicit-ros34pw2", the third-order W-method
+//                       ROS34PW2 (in development: DemSettings only, not a configuration value).
 // The rigid-cluster integrator (rigid_clusters.hpp) hands over to these.
 // Internal units (core/units.hpp); gammadot = 1.
 #pragma once
@@ -80,10 +81,9 @@ class FlexibleIntegrator {
   FlexibleState& st_;
 };
 
-// "implicit", "implicit-ros34pw2" or "explicit-paper" (Error(Usage) otherwise).
-bool is_flexible_integrator(const std::string& name);
-std::string flexible_integrator_names();  // for messages: "implicit, implicit-ros34pw2, explicit-paper"
-std::unique_ptr<FlexibleIntegrator> make_flexible_integrator(const std::string& name, FlexibleState& st);
+// Implicit, ImplicitRos34pw2 or ExplicitPaper; Error(Usage) for Rigid, which is not a
+// flexible integrator (simulate() drives it).
+std::unique_ptr<FlexibleIntegrator> make_flexible_integrator(DemIntegrator integrator, FlexibleState& st);
 
 // Advances st to t = duration with the integrator; the report of the run.
 DemReport run_flexible(FlexibleState& st, FlexibleIntegrator& integrator, double duration);

@@ -8,7 +8,7 @@ namespace shearagg::dem {
 
 DemSettings settings_for(const RunConfig& cfg, const ResolveOptions& opt) {
   DemSettings s = DemSettings::from_config(cfg);
-  if (!opt.integrator.empty()) s.integrator = opt.integrator;
+  if (opt.integrator) s.integrator = *opt.integrator;
   s.quiet = opt.quiet;
   s.trajectory_path = opt.trajectory_path;
   s.trajectory_stride = opt.trajectory_stride;
@@ -43,14 +43,8 @@ EncounterResult resolve_encounter(const Population& pop, const Event& ev, const 
     fail(ErrorKind::Usage, "--duration " + std::to_string(opt.duration) + " exceeds the limit of " +
                                std::to_string(kMaxEncounterDuration) + " (1/gammadot)");
   EncounterSystem sys = place_pair(pop, ev, cfg);
-  DemModel model = cfg.dem.model;
-  if (!opt.model.empty()) {
-    const auto m = setting_from_name<DemModel>(opt.model);
-    if (!m) fail(ErrorKind::Usage, "unknown model '" + opt.model + "'");
-    model = *m;
-  }
   EncounterResult r;
-  switch (model) {
+  switch (opt.model.value_or(cfg.dem.model)) {
     case DemModel::Ballistic:
       r = resolve_ballistic(std::move(sys), ev, cfg);
       break;

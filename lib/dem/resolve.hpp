@@ -1,5 +1,6 @@
 // dem-encounter's entry point: resolve one event with the configured model.
 #pragma once
+#include <optional>
 #include <string>
 
 #include "core/config.hpp"
@@ -9,9 +10,9 @@
 namespace shearagg::dem {
 
 struct ResolveOptions {
-  std::string model;            // overrides cfg.dem.model when not empty
-  std::string integrator;       // overrides cfg.dem.integrator when not empty
-  bool quiet = true;            // no progress on stderr
+  std::optional<DemModel> model;            // overrides cfg.dem.model when set
+  std::optional<DemIntegrator> integrator;  // overrides cfg.dem.integrator when set
+  bool quiet = true;                        // no progress on stderr
   std::string trajectory_path;  // trajectory (stokesian model; .xyz or .xdmf/.h5, dem/trajectory.hpp), empty: none
   int trajectory_stride = 100;
   std::string failure_dump_path;  // JSON dump of the last state on numerical failure

@@ -68,15 +68,13 @@ double encounter_duration(const Event& ev, double n_rot) {
 }
 
 DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, const DemSettings& s) {
-  if (s.integrator != "rigid" && !is_flexible_integrator(s.integrator))
-    fail(ErrorKind::Usage, "unknown integrator '" + s.integrator + "' (" + flexible_integrator_names() + ", rigid)");
   const auto wall0 = Clock::now();
   std::unique_ptr<TrajectoryWriter> traj;
   if (!s.trajectory_path.empty())
     traj = std::make_unique<TrajectoryWriter>(s.trajectory_path, cfg.units(), sys.origin,
                                               std::array<std::int64_t, 2>{sys.id_i, sys.id_j});
   DemReport rep;
-  if (s.integrator == "rigid") {
+  if (s.integrator == DemIntegrator::Rigid) {
     // Rigid clusters while the yield monitor allows; a flexible window (the implicit
     // integrator) where it does not, then rigid again. A window that is followed by
     // less than kMinRigid of rigid motion doubles for the next time, so that a cluster
@@ -99,7 +97,7 @@ DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, 
       if (rr.stopped_at < 0) break;
       if (rr.stopped_at - t < kMinRigid && t > 0) window = std::min(2 * window, duration);
       DemSettings si = s;
-      si.integrator = "implicit";
+      si.integrator = DemIntegrator::Implicit;
       const double t_end = std::min(duration, rr.stopped_at + window);
       FlexibleState st(sys, cfg, si, traj.get(), rr.stopped_at);
       RosenbrockW integ(st, ros2_tableau());
@@ -145,7 +143,8 @@ EncounterResult resolve_stokesian(EncounterSystem sys, const Event& ev, const Ru
                                   double duration_override) {
   const double duration = duration_override >= 0 ? duration_override : encounter_duration(ev, cfg.dem.n_rot);
   const DemReport rep = simulate(sys, duration, cfg, s);
-  EncounterResult r = make_encounter_result(sys, ev, cfg, "stokesian", s.integrator, rep.simulated_time, rep.steps);
+  EncounterResult r =
+      make_encounter_result(sys, ev, cfg, "stokesian", setting_name(s.integrator), rep.simulated_time, rep.steps);
   r.diagnostics = rep.to_json();
   r.diagnostics["duration"] = duration * ev.units.time;
   r.diagnostics["duration_unit"] = "s";
@@ -181,8 +180,8 @@ EncounterResult simulate_single(const Population& pop, std::int64_t id, double d
   ev.id_i = id;
   ev.id_j = -1;
   ev.units = pop.units;
-  EncounterResult r =
-      make_encounter_result(sys, ev, cfg, "stokesian-single", s.integrator, rep.simulated_time, rep.steps);
+  EncounterResult r = make_encounter_result(sys, ev, cfg, "stokesian-single", setting_name(s.integrator),
+                                            rep.simulated_time, rep.steps);
   r.outcome = r.aggregates.size() == 1 ? "miss" : "split";
   r.diagnostics = rep.to_json();
   r.viscosity = pop.viscosity;

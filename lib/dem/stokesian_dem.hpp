@@ -6,7 +6,7 @@
 // R from lib/hydro (far-field grand mobility inverted + lubrication), F_c (forces and
 // torques) from lib/contact (vdW, JKR with hysteresis, population-B springs).
 //
-// The integrators, each its own class (flexible.hpp): "explicit-paper" (E19, the
+// The integrators (DemIntegrator), each its own class (flexible.hpp): "explicit-paper" (E19, the
 // published yardstick, explicit_paper.hpp) and "implicit" (default, the Rosenbrock
 // W-method ROS2, rosenbrock_w.hpp); event location in event_location.hpp, the failure
 // dump in failure_dump.hpp, trajectories in trajectory.hpp. This header is the entry
@@ -29,10 +29,10 @@ struct DemSettings {
   // Made only from a run configuration (the schema holds every configurable default):
   // these four come from it; the caller may override any field afterwards.
   static DemSettings from_config(const RunConfig& cfg);
-  // "implicit" | "explicit-paper" | "implicit-ros34pw2" | "rigid" (the last two development
-  // only, not configuration values yet: rosenbrock_w.hpp, rigid_clusters.hpp and
+  // dem.integrator, or one of the development values ImplicitRos34pw2 and Rigid (not
+  // configuration values yet: core/settings.hpp, rosenbrock_w.hpp, rigid_clusters.hpp and
   // docs/dem.md "Third-order W-method", "Rigid clusters (in development)")
-  std::string integrator;      // dem.integrator
+  DemIntegrator integrator = DemIntegrator::Implicit;
   double dt_base = 0;          // dem.dt_base: E19 base step dt_b (internal)
   double tol = 0;              // dem.abs_tol: local error tolerance, units of a (rad for rotations)
   std::int64_t max_steps = 0;  // dem.max_steps
@@ -50,7 +50,7 @@ struct DemSettings {
   // restore the uniform tolerance.
   double yield_tol_factor = 10.0;
   double run_in_tol_factor = 10.0;
-  // dem.integrator = "rigid": a body takes the shape of its quasi-static deformation
+  // DemIntegrator::Rigid: a body takes the shape of its quasi-static deformation
   // when that exceeds this somewhere (units of a; docs/dem.md "Rigid clusters").
   double rigid_reshape_tol = 0.005;
   // Output and diagnostics (set by the caller, e.g. dem-encounter's options).
@@ -82,7 +82,7 @@ struct DemReport {
   // after a spring yield (its relaxation). The rest is the motion between such events.
   std::int64_t steps_in_run_in = 0, steps_after_yield = 0;
   double wall_seconds = 0;
-  // dem.integrator = "rigid" (rigid_clusters.hpp): the largest spring load of the yield
+  // DemIntegrator::Rigid (rigid_clusters.hpp): the largest spring load of the yield
   // monitor as a fraction of its yield limit, far-field inversions of rigid bodies, the
   // hand-overs to the flexible integrator, the simulated time spent flexible, and the
   // reason of the last hand-over.

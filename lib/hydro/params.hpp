@@ -1,6 +1,10 @@
 // Parameters of the Stokesian dynamics module (docs/model.md section 3). Internal units
 // (lib/core/units.hpp): length a, time 1/gammadot, force 6 pi mu a^2 gammadot, so that
 // by default radius = 1 and viscosity = 1/(6 pi).
+// lib/hydro does not read the run configuration: the DEM fills these from it
+// (dem::dem_hydro_params). The defaults below serve the hydro tests and stokes-probe;
+// those the configuration also has are its schema defaults at a = 500 nm
+// (DemHydroParams.TheHydroModulesOwnDefaultsAreTheSchemasAtTheReferenceRadius checks it).
 #pragma once
 #include <cmath>
 

@@ -55,7 +55,7 @@ void BM_ForcesAndJacobian(benchmark::State& st, PopulationModel pop) {
 
 // The same with the optional vdW cut-off at a gap of 1 um (2 a): pairs beyond it are skipped.
 void BM_ForcesAndJacobianCutoff(benchmark::State& st) {
-  ContactParams p;
+  ContactParams p = ContactParams::schema_defaults();
   p.population = PopulationModel::B;
   p.vdw_cutoff = 1e-6;
   const ForceField ff(make_model(p, testing::reference_units()));

@@ -16,7 +16,7 @@ namespace shearagg::contact::testing {
 inline Units reference_units() { return Units::from_physical(500e-9, 10.0, 1e-3); }
 
 inline ContactModel reference_model(PopulationModel pop = PopulationModel::A, YieldRule yield = YieldRule::Reanchor) {
-  ContactParams p;  // defaults = docs/model.md table 1
+  ContactParams p = ContactParams::schema_defaults();  // docs/model.md table 1
   p.population = pop;
   p.yield = yield;
   return make_model(p, reference_units());

@@ -158,7 +158,7 @@ TEST(ContactJacobian, PopulationBMatchesFiniteDifferences) {
 }
 
 TEST(ContactJacobian, CutOffDropsFarPairsAndMatchesFiniteDifferences) {
-  ContactParams p;
+  ContactParams p = ContactParams::schema_defaults();
   p.vdw_cutoff = 1e-6;  // 2 a
   const ContactModel m = make_model(p, testing::reference_units());
   const ForceField ff(m);

@@ -84,7 +84,7 @@ TEST(ContactJkr, PullOffGapIsGapAtMaximumTensileLoad) {
   // And for other parameter sets (E, nu, gamma_s changed), the identity still holds.
   for (double nu : {0.0, 0.25, 0.5})
     for (double young : {1e8, 3.4e9, 2e11}) {
-      ContactParams p;
+      ContactParams p = ContactParams::schema_defaults();
       p.poisson_ratio = nu;
       p.youngs_modulus = young;
       p.surface_energy = 0.02;
@@ -198,7 +198,7 @@ TEST(ContactVdw, VdwAtContactIsAboutMinus134Adhesion) {
 
 TEST(ContactVdw, CutOffDropsTheTailOnly) {
   const Units u = reference_units();
-  ContactParams p;
+  ContactParams p = ContactParams::schema_defaults();
   p.vdw_cutoff = 300e-9;
   const ContactModel m = make_model(p, u);
   const double hc = 300e-9 / u.length;

@@ -1,4 +1,5 @@
-// ContactParams validation, conversion to internal units, and the run-config mapping.
+// ContactParams validation (against the schema), conversion to internal units, and the
+// run-config mapping.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,7 +17,7 @@ namespace {
 using testing::reference_units;
 
 void expect_config_error(const std::function<void(ContactParams&)>& mutate, const std::string& key) {
-  ContactParams p;
+  ContactParams p = ContactParams::schema_defaults();
   mutate(p);
   try {
     p.validate();
@@ -29,7 +30,25 @@ void expect_config_error(const std::function<void(ContactParams&)>& mutate, cons
   EXPECT_THROW(make_model(p, reference_units()), Error) << key;
 }
 
-TEST(ContactParams, DefaultsAreValid) { EXPECT_NO_THROW(ContactParams{}.validate()); }
+TEST(ContactParams, SchemaDefaultsAreValid) { EXPECT_NO_THROW(ContactParams::schema_defaults().validate()); }
+
+TEST(ContactParams, SchemaDefaultsAreTheTableOneValues) {
+  // docs/model.md table 1, typed here independently of the schema file.
+  const ContactParams p = ContactParams::schema_defaults();
+  EXPECT_EQ(p.population, PopulationModel::A);
+  EXPECT_EQ(p.hamaker, 0.97e-20);
+  EXPECT_EQ(p.min_approach, 0.165e-9);
+  EXPECT_EQ(p.london_wavelength, 100e-9);
+  EXPECT_TRUE(std::isinf(p.vdw_cutoff));  // null: no cut-off
+  EXPECT_EQ(p.surface_energy, 4.7e-3);
+  EXPECT_EQ(p.youngs_modulus, 3.4e9);
+  EXPECT_EQ(p.poisson_ratio, 0.5);
+  EXPECT_EQ(p.k_t, 1.85e-5);
+  EXPECT_EQ(p.k_phi, 9.2e-18);
+  EXPECT_EQ(p.xi_max, 50e-9);
+  EXPECT_EQ(p.phi_max, 0.10);
+  EXPECT_EQ(p.yield, YieldRule::Reanchor);
+}
 
 TEST(ContactParams, BadParametersAreConfigErrors) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -48,8 +67,12 @@ TEST(ContactParams, BadParametersAreConfigErrors) {
   expect_config_error([nan](ContactParams& p) { p.vdw_cutoff = nan; }, "interactions.vdw_cutoff");
   expect_config_error([](ContactParams& p) { p.xi_max = 0.0; }, "springs.xi_max");
   expect_config_error([](ContactParams& p) { p.phi_max = -0.1; }, "springs.phi_max");
+  expect_config_error([](ContactParams& p) { p.hamaker = std::numeric_limits<double>::infinity(); },
+                      "interactions.hamaker");
+  expect_config_error([](ContactParams& p) { p.vdw_cutoff = -std::numeric_limits<double>::infinity(); },
+                      "interactions.vdw_cutoff");
   // The boundaries themselves are valid.
-  ContactParams p;
+  ContactParams p = ContactParams::schema_defaults();
   p.poisson_ratio = 0.0;
   EXPECT_NO_THROW(p.validate());
   p.poisson_ratio = 0.5;
@@ -59,7 +82,7 @@ TEST(ContactParams, BadParametersAreConfigErrors) {
 }
 
 TEST(ContactParams, XiMaxMustBeShorterThanTheRod) {
-  ContactParams p;
+  ContactParams p = ContactParams::schema_defaults();
   p.xi_max = 1.0e-6;  // = 2a for a = 500 nm
   try {
     make_model(p, reference_units());
@@ -70,16 +93,9 @@ TEST(ContactParams, XiMaxMustBeShorterThanTheRod) {
   }
 }
 
-TEST(ContactParams, YieldRuleNames) {
-  EXPECT_EQ(parse_yield_rule("reanchor"), YieldRule::Reanchor);
-  EXPECT_EQ(parse_yield_rule("cap"), YieldRule::Cap);
-  EXPECT_STREQ(to_string(YieldRule::Cap), "cap");
-  EXPECT_THROW(parse_yield_rule("plastic"), Error);
-}
-
 TEST(ContactParams, InternalUnitsComeFromUnits) {
   const Units u = reference_units();
-  const ContactModel m = make_model(ContactParams{}, u);
+  const ContactModel m = make_model(ContactParams::schema_defaults(), u);
   // Independent arithmetic: force unit 6 pi mu a^2 gammadot = 4.71239e-14 N.
   const double F = 6 * M_PI * 1e-3 * 500e-9 * 500e-9 * 10.0;
   EXPECT_NEAR(m.k_t, 1.85e-5 / (F / 500e-9), 1e-12 * m.k_t);

@@ -161,6 +161,8 @@ void expect_every_name_parses_to_its_value(const std::string& section, const std
     if constexpr (std::is_same_v<E, KernelKind>) got = c.mc.kernel;
     if constexpr (std::is_same_v<E, Orientation>) got = c.mc.orientation;
     if constexpr (std::is_same_v<E, YieldRule>) got = c.springs.yield;
+    if constexpr (std::is_same_v<E, DemIntegrator>) got = c.dem.integrator;
+    if constexpr (std::is_same_v<E, FarFieldCoupling>) got = c.hydro.far_field_coupling;
     EXPECT_EQ(got, value) << name;
     EXPECT_STREQ(setting_name(got), name);
   }
@@ -176,6 +178,8 @@ TEST(Config, EnumeratedSettingsHaveTheNamesOfTheSchema) {
   check(names_in_code_and_schema<KernelKind>());
   check(names_in_code_and_schema<Orientation>());
   check(names_in_code_and_schema<YieldRule>());
+  check(names_in_code_and_schema<DemIntegrator>());  // its development values are not in the schema
+  check(names_in_code_and_schema<FarFieldCoupling>());
 }
 
 TEST(Config, EnumeratedSettingsAreParsedIntoTheirValues) {
@@ -184,6 +188,40 @@ TEST(Config, EnumeratedSettingsAreParsedIntoTheirValues) {
   expect_every_name_parses_to_its_value<KernelKind>("mc", "kernel");
   expect_every_name_parses_to_its_value<Orientation>("mc", "orientation");
   expect_every_name_parses_to_its_value<YieldRule>("springs", "yield");
+  expect_every_name_parses_to_its_value<DemIntegrator>("dem", "integrator");
+  expect_every_name_parses_to_its_value<FarFieldCoupling>("hydrodynamics", "far_field_coupling");
+}
+
+TEST(Config, DevelopmentIntegratorsAreRefusedByTheConfigurationWithTheReason) {
+  // implicit-ros34pw2 and rigid are values of DemIntegrator (DemSettings, the benches)
+  // but not of dem.integrator: the schema's enum refuses them, naming the allowed values,
+  // and so does the parse itself, saying why.
+  for (const char* name : {"implicit-ros34pw2", "rigid"}) {
+    SCOPED_TRACE(name);
+    json d = minimal();
+    d["dem"] = {{"integrator", name}};
+    const std::string m = config_error(d);
+    EXPECT_NE(m.find("'dem.integrator'"), std::string::npos) << m;
+    EXPECT_NE(m.find("\"implicit\""), std::string::npos) << m;
+    EXPECT_NE(m.find("\"explicit-paper\""), std::string::npos) << m;
+    try {
+      parse_setting<DemIntegrator>(name, "run.json");
+      FAIL() << "expected a configuration error";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::Config);
+      EXPECT_EQ(std::string(e.what()), std::string("run.json: key 'dem.integrator': \"") + name +
+                                           "\" is in development (settable in code and the benches, DemSettings), "
+                                           "not a configuration value: must be \"implicit\" or \"explicit-paper\"");
+    }
+    EXPECT_FALSE(setting_from_name<DemIntegrator>(name).has_value());
+    ASSERT_TRUE(setting_from_name_or_development<DemIntegrator>(name).has_value());
+    const DemIntegrator v = *setting_from_name_or_development<DemIntegrator>(name);
+    EXPECT_TRUE(is_development_setting(v));
+    EXPECT_STREQ(setting_name(v), name);  // files and messages name it
+  }
+  EXPECT_FALSE(is_development_setting(DemIntegrator::Implicit));
+  EXPECT_FALSE(is_development_setting(DemIntegrator::ExplicitPaper));
+  EXPECT_FALSE(setting_from_name_or_development<DemIntegrator>("ros2").has_value());
 }
 
 TEST(Config, AnUnknownSettingNameIsAnErrorNamingTheKeyAndTheAllowedNames) {

@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
       // contact E19 can only be slower, so the projection is a lower bound.
       auto ref = base;
       dem::DemSettings se = s;
-      se.integrator = "explicit-paper";
+      se.integrator = DemIntegrator::ExplicitPaper;
       const double frac_t = with_reference ? 0.02 : 1e-4;
       const auto t0 = std::chrono::steady_clock::now();
       const auto rr = dem::simulate(ref, frac_t, cfg, se);

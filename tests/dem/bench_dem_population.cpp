@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   try {
     const Population pop = read_population(argv[1]);
     const std::int64_t id = std::atoll(argv[2]);
-    const std::string integrator = argc > 3 ? argv[3] : "implicit";
+    const DemIntegrator integrator = testing::integrator_from_name(argc > 3 ? argv[3] : "implicit");
     const double fraction = argc > 4 ? std::atof(argv[4]) : 1.0;
     const Aggregate* big = nullptr;
     for (const auto& a : pop.aggregates)
@@ -71,8 +71,8 @@ int main(int argc, char** argv) {
     dem::split_components(sys, &oc);
     const char* mark = fraction < 1 ? "~" : "";
     std::printf("| %s | %d + 1 | %s, tol %g (x%g yields, x%g run-ins), refresh %g, %s | %s | %s%.0f | %ld | %s%.1f |\n",
-                pop.population_label.c_str(), big->size(), integrator.c_str(), s.tol, s.yield_tol_factor,
-                s.run_in_tol_factor, cfg.hydro.far_field_refresh, cfg.hydro.far_field_coupling.c_str(),
+                pop.population_label.c_str(), big->size(), setting_name(integrator), s.tol, s.yield_tol_factor,
+                s.run_in_tol_factor, cfg.hydro.far_field_refresh, setting_name(cfg.hydro.far_field_coupling),
                 fraction < 1 ? "(partial)" : oc.c_str(), mark, rep.steps / fraction, rep.far_field_builds, mark,
                 rep.wall_seconds / fraction);
   } catch (const std::exception& e) {

@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
     }
     if (mode == "compare") {
       RunOverrides o;
-      if (argc > 3 && std::string(argv[3]) != "-") o.integrator = argv[3];
+      if (argc > 3 && std::string(argv[3]) != "-") o.integrator = integrator_from_name(argv[3]);
       o.tol = arg_or(argc, argv, 4, -1);
       o.far_field_refresh = arg_or(argc, argv, 5, -1);
       const std::string filter = argc > 6 ? argv[6] : "";

@@ -4,6 +4,8 @@
 #include <string>
 
 #include "core/config.hpp"
+#include "core/error.hpp"
+#include "core/settings.hpp"
 #include "dem/encounter_system.hpp"
 #include "dem/stokesian_dem.hpp"
 
@@ -40,6 +42,16 @@ inline dem::EncounterSystem make_system(const std::vector<Vec3>& xi, const std::
 
 // The benches' and the reference cases' placement of j relative to i (E7): inside the
 // cross-section at (0.2, 0.35) R_ij, 5 R_ij upstream.
+// A bench's integrator argument: a configuration name or a development one
+// (core/settings.hpp); Error(Usage) naming them otherwise.
+inline DemIntegrator integrator_from_name(const std::string& name) {
+  if (const auto v = setting_from_name_or_development<DemIntegrator>(name)) return *v;
+  std::string all;
+  for (const auto& [v, n] : SettingNames<DemIntegrator>::names) all += std::string(all.empty() ? "" : ", ") + n;
+  for (const auto& [v, n] : SettingNames<DemIntegrator>::development) all += std::string(", ") + n;
+  fail(ErrorKind::Usage, "unknown integrator '" + name + "' (" + all + ")");
+}
+
 inline Vec3 bench_offset(double R_ij) { return Vec3(0.2 * R_ij, 0.35 * R_ij, -5 * R_ij); }
 
 inline double gap(const dem::EncounterSystem& s, int a, int b) { return (s.x[b] - s.x[a]).norm() - 2.0; }

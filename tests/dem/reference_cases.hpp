@@ -11,6 +11,7 @@
 #pragma once
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -165,12 +166,12 @@ inline StoredResult read_stored(const std::string& path) {
 
 // Runs the case with the given overrides of the test configuration and settings.
 struct RunOverrides {
-  std::string integrator;         // empty: the configuration's default
-  double tol = -1;                // < 0: the configuration's default
-  double far_field_refresh = -1;  // < 0: the configuration's default
-  std::string coupling;           // hydrodynamics.far_field_coupling; empty: the default
-  double yield_tol_factor = -1;   // DemSettings::yield_tol_factor; < 0: the default
-  double run_in_tol_factor = -1;  // DemSettings::run_in_tol_factor; < 0: the default
+  std::optional<DemIntegrator> integrator;  // unset: the configuration's default
+  double tol = -1;                          // < 0: the configuration's default
+  double far_field_refresh = -1;            // < 0: the configuration's default
+  std::string coupling;                     // hydrodynamics.far_field_coupling; empty: the default
+  double yield_tol_factor = -1;             // DemSettings::yield_tol_factor; < 0: the default
+  double run_in_tol_factor = -1;            // DemSettings::run_in_tol_factor; < 0: the default
 };
 
 inline StoredResult run_case(const ReferenceCase& c, const RunOverrides& o, dem::DemReport* rep_out = nullptr,
@@ -179,7 +180,7 @@ inline StoredResult run_case(const ReferenceCase& c, const RunOverrides& o, dem:
   if (!o.coupling.empty()) extra["hydrodynamics"]["far_field_coupling"] = o.coupling;
   const RunConfig cfg = dem_config(c.population, extra);
   dem::DemSettings s = dem::DemSettings::from_config(cfg);
-  if (!o.integrator.empty()) s.integrator = o.integrator;
+  if (o.integrator) s.integrator = *o.integrator;
   if (o.tol > 0) s.tol = o.tol;
   if (o.yield_tol_factor > 0) s.yield_tol_factor = o.yield_tol_factor;
   if (o.run_in_tol_factor > 0) s.run_in_tol_factor = o.run_in_tol_factor;
@@ -191,10 +192,10 @@ inline StoredResult run_case(const ReferenceCase& c, const RunOverrides& o, dem:
   r.x = sys.x;
   r.bonds = bond_graph(sys);
   r.steps = rep.steps;
-  r.settings = {{"integrator", s.integrator},
+  r.settings = {{"integrator", setting_name(s.integrator)},
                 {"tol", s.tol},
                 {"far_field_refresh", cfg.hydro.far_field_refresh},
-                {"far_field_coupling", cfg.hydro.far_field_coupling},
+                {"far_field_coupling", setting_name(cfg.hydro.far_field_coupling)},
                 {"yield_tol_factor", s.yield_tol_factor},
                 {"run_in_tol_factor", s.run_in_tol_factor}};
   r.diagnostics = rep.to_json();

@@ -73,7 +73,7 @@ TEST(DemAgreement, ImplicitMatchesTheExplicitReferenceOnShortenedEncounters) {
       auto ref = make_system(c.xi, c.xj, cfg.springs_enabled());
       auto imp = ref;
       dem::DemSettings se = dem::DemSettings::from_config(cfg);
-      se.integrator = "explicit-paper";
+      se.integrator = DemIntegrator::ExplicitPaper;
       const auto rr = dem::simulate(ref, duration, cfg, se);
       const auto ri = dem::simulate(imp, duration, cfg, dem::DemSettings::from_config(cfg));
       const double d = max_distance(ref, imp);

@@ -30,36 +30,38 @@ constexpr double kJkrZeroLoadGap = -0.31690e-9 / 500e-9;
 // The flexible integrators (dem.integrator) and the longest simulated time (1/gammadot)
 // one test may ask of each. Adding an integrator is one line here.
 struct Integrator {
-  const char* name;
+  DemIntegrator value;
   double affordable_time;
-  bool development = false;  // DemSettings only, not a configuration value
+  const char* name() const { return setting_name(value); }
+  // DemSettings only, not a configuration value (core/settings.hpp).
+  bool development() const { return is_development_setting(value); }
 };
 const Integrator kIntegrators[] = {
-    {"implicit", std::numeric_limits<double>::infinity()},
+    {DemIntegrator::Implicit, std::numeric_limits<double>::infinity()},
     // E19 never steps beyond dt_b = 1e-7 s = 1e-6/gammadot, so ~1e6 steps per unit of time
     // (FarApartMonomersFollowTheUndisturbedFlow, 2/gammadot: 2e6 steps, 10.5 s on the
     // loaded 2-core machine, 2026-12-17): the cases over 2/gammadot (tumbling doublets,
     // whole encounters, the capture bisection) would take minutes each and are left to
     // the implicit one.
-    {"explicit-paper", 2.0},
+    {DemIntegrator::ExplicitPaper, 2.0},
     // In development (DemSettings only, docs/dem.md "Third-order W-method"): the same
     // checks hold for it.
-    {"implicit-ros34pw2", std::numeric_limits<double>::infinity(), true},
+    {DemIntegrator::ImplicitRos34pw2, std::numeric_limits<double>::infinity()},
 };
 // ctest names the parameter by this (not by the bytes of the struct).
-void PrintTo(const Integrator& i, std::ostream* os) { *os << i.name; }
+void PrintTo(const Integrator& i, std::ostream* os) { *os << i.name(); }
 
 class DemPhysics : public ::testing::TestWithParam<Integrator> {
  protected:
   // The default configuration of population `pop` with this test's integrator.
   // A development integrator (not a configuration value) is set on the DemSettings only.
   static RunConfig config(const char* pop) {
-    if (GetParam().development) return dem_config(pop);
-    return dem_config(pop, {{"dem", {{"integrator", GetParam().name}}}});
+    if (GetParam().development()) return dem_config(pop);
+    return dem_config(pop, {{"dem", {{"integrator", GetParam().name()}}}});
   }
   static dem::DemSettings settings(const RunConfig& cfg) {
     dem::DemSettings s = dem::DemSettings::from_config(cfg);
-    s.integrator = GetParam().name;
+    s.integrator = GetParam().value;
     return s;
   }
   // False (and the test is reported as skipped, with the reason) when the test simulates
@@ -68,17 +70,17 @@ class DemPhysics : public ::testing::TestWithParam<Integrator> {
 };
 
 std::string integrator_test_name(const ::testing::TestParamInfo<Integrator>& info) {
-  std::string n = info.param.name;
+  std::string n = info.param.name();
   for (char& c : n)
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';  // gtest names: [A-Za-z0-9_]
   return n;
 }
 
-#define SKIP_UNLESS_AFFORDABLE(simulated_time)                                                       \
-  do {                                                                                               \
-    if (!affordable(simulated_time))                                                                 \
-      GTEST_SKIP() << GetParam().name << " cannot afford " << (simulated_time) << "/gammadot here (" \
-                   << GetParam().affordable_time << " at most, kIntegrators)";                       \
+#define SKIP_UNLESS_AFFORDABLE(simulated_time)                                                         \
+  do {                                                                                                 \
+    if (!affordable(simulated_time))                                                                   \
+      GTEST_SKIP() << GetParam().name() << " cannot afford " << (simulated_time) << "/gammadot here (" \
+                   << GetParam().affordable_time << " at most, kIntegrators)";                         \
   } while (0)
 }  // namespace
 
@@ -125,7 +127,7 @@ TEST_P(DemPhysics, ANewContactRelaxesToTheJkrGapWithoutOvershoot) {
   // -6.4051e-4 a against the bound -6.4014e-4 a, 1.06 % past the zero-load gap): the
   // secant stiffness lands a new contact on h_eq in ROS2's one implicit stage, not over
   // four (docs/dem.md "Third-order W-method").
-  if (GetParam().development) GTEST_SKIP() << GetParam().name << " overshoots the JKR gap by 1.06 % (docs/dem.md)";
+  if (GetParam().development()) GTEST_SKIP() << GetParam().name() << " overshoots the JKR gap by 1.06 % (docs/dem.md)";
   // A contact formed at gap 0 relaxes (overdamped, no inertia) monotonically to the JKR
   // zero-load gap: its gap must never pass below it. Allowance 1% of the gap (3 pm), as
   // above: the load of the flow shifts h(F) by < 1e-5 relative. (The tangent-stiffness
@@ -324,4 +326,23 @@ TEST(DemPhysics, ABondGivenWithItsEndsSwappedKeepsItsTorsion) {
   EXPECT_EQ(parts[0].bonds[0].q, 1);
   EXPECT_EQ(parts[0].bonds[0].torsion, 0.05);
   EXPECT_EQ(parts[0].bonds[0].rod_p, b.rod_q);
+}
+
+TEST(DemHydroParams, TheHydroModulesOwnDefaultsAreTheSchemasAtTheReferenceRadius) {
+  // lib/hydro does not read the configuration: HydroParams' defaults (used by the hydro
+  // tests and stokes-probe) are the schema's defaults in units of a = 500 nm. They must
+  // not drift apart from the schema (the one source): the DEM's parameters from the
+  // default configuration are the same values. 4 ulp (EXPECT_DOUBLE_EQ): 1e-10 m / 5e-7 m
+  // is not exactly the literal 2e-4 in binary.
+  const RunConfig cfg = parse_config(nlohmann::json{{"config_version", 1}}, "defaults");
+  ASSERT_EQ(cfg.system.radius, 500e-9);
+  const hydro::HydroParams from_schema = dem::dem_hydro_params(cfg);
+  const hydro::HydroParams own;
+  EXPECT_DOUBLE_EQ(from_schema.lubrication_cutoff, own.lubrication_cutoff);
+  EXPECT_DOUBLE_EQ(from_schema.lubrication_range, own.lubrication_range);
+  EXPECT_DOUBLE_EQ(from_schema.lubrication_full_gap, own.lubrication_full_gap);  // set_lubrication_range's rule
+  // The one deliberate difference: the hydro module's default is exact SD (rebuild at
+  // every set_positions), the run's is a reuse criterion (hydrodynamics.far_field_refresh).
+  EXPECT_EQ(own.refresh_fraction, 0.0);
+  EXPECT_EQ(from_schema.refresh_fraction, cfg.hydro.far_field_refresh);
 }

@@ -19,7 +19,7 @@ TEST(RigidClusters, DoubletEncounterMatchesTheYardstick) {
   // (the default implicit integrator: 9484 steps, 2.7e-2 a).
   const StoredResult ref = read_stored(std::string(SHEARAGG_TEST_DATA) + "/dem/yardstick/whole-1+1-B.json");
   RunOverrides o;
-  o.integrator = "rigid";
+  o.integrator = DemIntegrator::Rigid;
   dem::DemReport rep;
   const StoredResult r = run_case(ref.input, o, &rep);
   const double d = max_deviation(r.x, ref.x);
@@ -39,7 +39,7 @@ TEST(RigidClusters, MonomerOntoADimerKeepsTheBondedGraph) {
   // exact far field; rigid against the stored default 1.9e-3 a). Bound 5e-3 a.
   const StoredResult ref = read_stored(std::string(SHEARAGG_TEST_DATA) + "/dem/golden/monomer-dimer-B.json");
   RunOverrides o;
-  o.integrator = "rigid";
+  o.integrator = DemIntegrator::Rigid;
   const StoredResult r = run_case(ref.input, o);
   ASSERT_EQ(r.x.size(), ref.x.size());
   EXPECT_EQ(r.bonds, ref.bonds);
@@ -51,7 +51,7 @@ TEST(RigidClusters, RefusesPopulationA) {
   const RunConfig cfg = dem_config("A");
   auto sys = make_system({Vec3(0, 0, -1), Vec3(0, 0, 1)}, {Vec3(0.4, 0.8, -3.8)}, false);
   dem::DemSettings s = dem::DemSettings::from_config(cfg);
-  s.integrator = "rigid";
+  s.integrator = DemIntegrator::Rigid;
   try {
     dem::simulate(sys, 1.0, cfg, s);
     FAIL() << "population A accepted";

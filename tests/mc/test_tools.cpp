@@ -624,6 +624,11 @@ TEST(CliConventions, DemEncounterRefusesOptionsItsModeDoesNotUse) {
       {"--aggregate-id 4", {"--aggregate-id", "--single"}},
       {"--aggregate 4", {"--aggregate", "--aggregate-id"}},  // renamed
       {"--single --aggregate-id 4 --duration 1 --model stokesian", {"--single", "--model"}},
+      // Development integrators (DemSettings only) are not values of --integrator.
+      {"--model stokesian --integrator rigid", {"--integrator", "\"rigid\" is in development", "\"implicit\""}},
+      {"--model stokesian --integrator implicit-ros34pw2",
+       {"--integrator", "\"implicit-ros34pw2\" is in development", "\"explicit-paper\""}},
+      {"--model stokesian --integrator ros2", {"--integrator", "must be \"implicit\" or \"explicit-paper\""}},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.args);

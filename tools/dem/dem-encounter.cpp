@@ -10,6 +10,23 @@
 #include "population/snapshot_io.hpp"
 #include "tool_main.hpp"
 
+namespace {
+
+// A CLI11 check that accepts the configuration names of setting E (the one table of
+// core/settings.hpp) and, for a development value, says that it is one.
+template <class E>
+CLI::Validator setting_check() {
+  std::string names;
+  for (const auto& [v, n] : shearagg::SettingNames<E>::names) names += (names.empty() ? "" : ",") + std::string(n);
+  return CLI::Validator(
+      [](std::string& name) {
+        return shearagg::setting_from_name<E>(name) ? std::string() : shearagg::setting_name_problem<E>(name);
+      },
+      "{" + names + "}");
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace shearagg;
   CLI::App app{
@@ -21,7 +38,7 @@ int main(int argc, char** argv) {
       "The encounter lasts the E20 duration gammadot t_s = (|z0| - R_ij)/|y0| + 4 pi n_rot unless --duration.\n"
       "Output: encounter result (HDF5, SI units; docs/formats.md)."};
   add_standard_flags(app);
-  std::string config, snapshot, event, out;
+  std::string config, snapshot, event, out, model_name, integrator_name;
   dem::ResolveOptions opt;
   bool quiet = false, single = false;
   std::int64_t aggregate = -1;
@@ -29,10 +46,9 @@ int main(int argc, char** argv) {
   app.add_option("--snapshot", snapshot, "population snapshot the event was drawn from (HDF5)")->required();
   app.add_option("--event", event, "event (JSON, from mc-schedule)");
   app.add_option("-o,--out", out, "encounter result to write (HDF5)")->required();
-  app.add_option("--model", opt.model, "override dem.model of the config")
-      ->check(CLI::IsMember({"stokesian", "ballistic", "merge"}));
-  app.add_option("--integrator", opt.integrator, "override dem.integrator of the config")
-      ->check(CLI::IsMember({"implicit", "explicit-paper"}));
+  app.add_option("--model", model_name, "override dem.model of the config")->check(setting_check<DemModel>());
+  app.add_option("--integrator", integrator_name, "override dem.integrator of the config")
+      ->check(setting_check<DemIntegrator>());
   app.add_option("--duration", opt.duration, "simulated time in units of 1/gammadot (default: E20)");
   app.add_option("--trajectory", opt.trajectory_path,
                  "write a trajectory: X.xyz extended XYZ (um; OVITO, ASE), X.xdmf or X.h5 the pair X.xdmf + X.h5 "
@@ -44,6 +60,8 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "no progress on stderr");
   return run_tool(app, "dem-encounter", argc, argv, [&] {
     opt.quiet = quiet;
+    if (app.count("--model")) opt.model = setting_from_name<DemModel>(model_name);  // checked by the parser
+    if (app.count("--integrator")) opt.integrator = setting_from_name<DemIntegrator>(integrator_name);
     // No silent leniency: a stride below 1 or a duration that is not a finite positive
     // time would otherwise be replaced by a default or run forever.
     if (opt.trajectory_stride < 1)
@@ -56,15 +74,15 @@ int main(int argc, char** argv) {
     require_distinct_paths({config, snapshot, event}, outputs);
     const RunConfig cfg = load_config(config);
     // An option the chosen mode does not use is an error, not silently ignored.
-    const std::string model = single ? "stokesian" : opt.model.empty() ? setting_name(cfg.dem.model) : opt.model;
+    const DemModel model = single ? DemModel::Stokesian : opt.model.value_or(cfg.dem.model);
     if (single && (app.count("--model") || !event.empty()))
       fail(ErrorKind::Usage,
            "--single simulates one aggregate with the stokesian model: it takes no --model or --event");
     if (!single && app.count("--aggregate-id")) fail(ErrorKind::Usage, "--aggregate-id is for --single");
-    if (model != "stokesian") {
+    if (model != DemModel::Stokesian) {
       for (const char* o : {"--trajectory", "--integrator", "--duration"})
         if (app.count(o))
-          fail(ErrorKind::Usage, std::string(o) + " needs the stokesian model: the " + model +
+          fail(ErrorKind::Usage, std::string(o) + " needs the stokesian model: the " + setting_name(model) +
                                      " model has no time steps (it moves j rigidly to its first contact)");
     }
     if (app.count("--stride") && opt.trajectory_path.empty())
