@@ -5,11 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 
 #include "core/error.hpp"
 #include "hydro/far_field.hpp"
 #include "hydro/resistance_functions.hpp"
+#include "hydro/resistance_functions_series.hpp"
 #include "hydro_test_util.hpp"
 
 using namespace shearagg::hydro;
@@ -236,4 +239,42 @@ TEST(ResistanceFunctions, LubricationTableInterpolation) {
   // Outside the table the direct function is used.
   EXPECT_EQ(lubrication_scalars_tabulated(30.0).v, lubrication_scalars(30.0).v);
   EXPECT_THROW(lubrication_scalars_tabulated(2.0), shearagg::Error);
+}
+
+namespace {
+std::uint64_t bits(double v) {
+  std::uint64_t u;
+  std::memcpy(&u, &v, sizeof u);
+  return u;
+}
+}  // namespace
+
+TEST(ResistanceFunctions, CompiledSeriesAreTheRecurrencesToTheBit) {
+  // The library evaluates the coefficient series written out at build time
+  // (gen_resistance_table, hexadecimal literals); recomputed here from the recurrences,
+  // every number must be the same double, bit for bit (so every resistance value, and
+  // every result, is what the library computed when it built the table at run time).
+  const SeriesTable fresh = compute_series_table();
+  const SeriesTable& built = compiled_series_table();
+  std::size_t compared = 0;
+  for (int f = 0; f < kFamilies; ++f)
+    for (int w = 0; w < 2; ++w) {
+      SCOPED_TRACE(std::string(family_name(static_cast<Family>(f))) + (w ? "12" : "11"));
+      const FunctionSeries &a = fresh.f[f][w], &b = built.f[f][w];
+      EXPECT_EQ(a.parity, b.parity);
+      EXPECT_EQ(bits(a.pref), bits(b.pref));
+      EXPECT_EQ(bits(a.g1), bits(b.g1));
+      EXPECT_EQ(bits(a.g2), bits(b.g2));
+      EXPECT_EQ(bits(a.g3), bits(b.g3));
+      ASSERT_EQ(a.c.size(), b.c.size());
+      ASSERT_EQ(a.r.size(), b.r.size());
+      for (std::size_t m = 0; m < a.c.size(); ++m) {
+        EXPECT_EQ(bits(a.c[m]), bits(b.c[m])) << "c_" << m << ": " << a.c[m] << " vs " << b.c[m];
+        EXPECT_EQ(bits(a.r[m]), bits(b.r[m])) << "r_" << m << ": " << a.r[m] << " vs " << b.r[m];
+        ++compared;
+      }
+    }
+  // 20 functions to order K = 100 and the two X^C series to order 200 (c and r each):
+  // nothing skipped.
+  EXPECT_EQ(compared, 20u * (kSeriesOrder + 1) + 2u * 201);
 }
