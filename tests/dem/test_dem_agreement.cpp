@@ -73,7 +73,7 @@ TEST(DemAgreement, ImplicitMatchesTheExplicitReferenceOnShortenedEncounters) {
       auto ref = make_system(c.xi, c.xj, cfg.springs_enabled());
       auto imp = ref;
       dem::DemSettings se = dem::DemSettings::from_config(cfg);
-      se.integrator = "explicit-paper";
+      se.integrator = DemIntegrator::ExplicitPaper;
       const auto rr = dem::simulate(ref, duration, cfg, se);
       const auto ri = dem::simulate(imp, duration, cfg, dem::DemSettings::from_config(cfg));
       const double d = max_distance(ref, imp);
@@ -136,7 +136,7 @@ TEST(DemAgreement, DefaultIntegratorConvergesWithTheTolerance) {
 TEST(DemAgreement, ThirdOrderMethodConvergesToTheDefaultMethodsSolution) {
   const RunConfig cfg = dem_config("B", {{"hydrodynamics", {{"far_field_refresh", 0.0}}}});
   auto base = make_system({Vec3(0, 0, -1), Vec3(0, 0, 1)}, {Vec3(0.4, 0.8, -3.8)}, true);
-  auto run = [&](const char* integrator, double tol) {
+  auto run = [&](DemIntegrator integrator, double tol) {
     auto s = base;
     dem::DemSettings st = dem::DemSettings::from_config(cfg);
     st.integrator = integrator;
@@ -145,10 +145,10 @@ TEST(DemAgreement, ThirdOrderMethodConvergesToTheDefaultMethodsSolution) {
     dem::simulate(s, 6.0, cfg, st);
     return s;
   };
-  const auto best = run("implicit", 1e-8);
+  const auto best = run(DemIntegrator::Implicit, 1e-8);
   double prev = 1e9;
   for (double tol : {1e-4, 1e-5, 1e-6}) {
-    const auto s = run("implicit-ros34pw2", tol);
+    const auto s = run(DemIntegrator::ImplicitRos34pw2, tol);
     const double d = max_distance(s, best);
     std::printf("ROS34PW2 tol %.0e: max |dx| vs ROS2 at tol 1e-8: %.3e a, bonds %zu\n", tol, d, s.bonds.size());
     EXPECT_EQ(graph(s), graph(best)) << "tol " << tol;
