@@ -41,6 +41,9 @@ shearagg_workflow_test(workflow_e2e_ballistic e2e 900 1)
 shearagg_workflow_test(workflow_e2e_dem e2e-dem 3600 1)
 shearagg_workflow_test(workflow_resume resume 300 1)
 shearagg_workflow_test(workflow_variants variants 400 1)
+# A run committed to a scratch git repository and continued from a fresh clone (test_workflow.py
+# clone; the mechanism of results/reference, docs/workflow.md "Committed runs").
+shearagg_workflow_test(workflow_clone clone 300 1)
 # The SLURM profile on a one-node SLURM started by the test (tools/slurm-local.sh: root,
 # slurm-wlm and munge from tools/setup-debian.sh slurm); its own label (ctest -L slurm).
 shearagg_workflow_test(workflow_slurm slurm 1800 1 slurm)

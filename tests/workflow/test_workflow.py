@@ -12,6 +12,8 @@ CHECK is one of
   resume   a run interrupted twice in mid-segment (SIGINT, then SIGKILL) and restarted (the second
            time with tools/dev.sh's run command, which must get past the stale lock) ends with
            exactly the result of an uninterrupted run; finished segments are not recomputed
+  clone    a run stopped by SIGTERM, committed to a scratch git repository and cloned (fresh
+           modification times, no .snakemake) continues without redoing its finished segments
   variants tiny_variants.yaml (A, and B at 5 and 10 1/s): complete outputs for every variant, the
            B variants share seeds and events, their times scale with 1/gammadot
   slurm    tiny_slurm.yaml run locally and through the SLURM profile on a one-node SLURM
@@ -621,7 +623,7 @@ def t_resume(c):
     for end, first in ((40, ("interrupted", "terminated")), (60, ("killed",))):
         r = prog[end]
         att = r.get("attempts") or []
-        check(r.get("format_version") == 2 and len(att) == 2, f"segment -> {end}: attempts {att}")
+        check(r.get("format_version") == 3 and len(att) == 2, f"segment -> {end}: attempts {att}")
         check(att[0]["status"] in first and att[1]["status"] == "finished",
               f"segment -> {end}: attempt statuses {[t['status'] for t in att]}, expected {first[0]}, finished")
         check(att[0]["events"][0] == end - 20 and att[0]["events"][1] == att[1]["events"][0] == r["resumed_from_event"]
@@ -650,6 +652,145 @@ def t_resume(c):
     p = c.smk(intr, cfg["_path"], ["-n", "summary"], config=["keep_encounters=True", f"bin_dir={c.bin}/"])
     check(not re.search(r"^segment\s+\d+", p.stdout, re.M), f"toggling keep_encounters reruns segments:\n{p.stdout[-2000:]}")
     print(f"  resumed run equals the uninterrupted one ({snaps} snapshots, history, tables, fit, summary)")
+
+
+# ---------------------------------------------------------------- committed run, fresh clone
+def git(cwd, *args):
+    p = subprocess.run(["git", "-c", "user.name=shearagg test", "-c", "user.email=test@example.invalid",
+                        "-c", "init.defaultBranch=main", *args], cwd=cwd, capture_output=True, text=True)
+    check(p.returncode == 0, f"git {' '.join(args)} failed in {cwd}: {p.stderr}")
+    return p.stdout
+
+
+def planned_chain_jobs(out):
+    """The chain jobs a dry run plans, from the rules' messages (workflow/rules/simulate.smk):
+    ('config' | 'init', variant, k, 0) and ('segment', variant, k, end)."""
+    jobs = set()
+    for m in re.finditer(r"Writing the run configuration of population (\S+), realization (\d+)", out):
+        jobs.add(("config", m.group(1), int(m.group(2)), 0))
+    for m in re.finditer(r"Initial population \(N0 monomers\) of population (\S+), realization (\d+)", out):
+        jobs.add(("init", m.group(1), int(m.group(2)), 0))
+    for m in re.finditer(r"Segment of population (\S+), realization (\d+): events (\d+) -> (\d+)", out):
+        jobs.add(("segment", m.group(1), int(m.group(2)), int(m.group(4))))
+    return jobs
+
+
+def committed_chain_jobs(files, rel):
+    """The chain jobs whose outputs are among the committed files."""
+    jobs = set()
+    for f in files:
+        m = re.fullmatch(re.escape(rel) + r"/([^/]+)/r(\d+)/(config\.json|snapshots/e(\d{7})\.h5|progress/e(\d{7})\.json)", f)
+        check(m, f"unexpected committed file {f}")
+        pop, k = m.group(1), int(m.group(2))
+        if m.group(3) == "config.json":
+            jobs.add(("config", pop, k, 0))
+        else:
+            end = int(m.group(4) or m.group(5))
+            jobs.add(("init", pop, k, 0) if end == 0 else ("segment", pop, k, end))
+    return jobs
+
+
+def t_clone(c):
+    """A run committed to git (as results/reference is) continues from a fresh clone: the
+    clone's files have other modification times (scrambled here: config.json the newest, the
+    chain in reverse order) and there is no .snakemake, yet the finished segments are not run
+    again (their files byte for byte as committed, no log of theirs), the run continues with
+    the next segment and ends with the result of the original folder's own continuation.
+    Before the commit the run is stopped by SIGTERM in mid-segment (as a session's end stops
+    the reference run): the repository's .gitignore files let only the verified finished
+    segments in (workflow/scripts/chain_state.py files)."""
+    cfg = load_cfg("tiny_clone.yaml")
+    base = c.fresh("clone")
+    orig, clone = os.path.join(base, "orig"), os.path.join(base, "clone")
+    rel = os.path.join("results", cfg["run"])
+    os.makedirs(os.path.join(orig, rel))
+    git(orig, "init", "-q")
+    with open(os.path.join(orig, ".git", "info", "exclude"), "a") as f:
+        f.write("/sigterm.log\n")  # run_until's log of the workflow's output
+    # The repository's ignore files, with the reference run's name replaced by this run's.
+    root_ignore = open(os.path.join(c.src, ".gitignore")).read()
+    check("!/results/reference/\n" in root_ignore, ".gitignore does not let results/reference/ in")
+    open(os.path.join(orig, ".gitignore"), "w").write(root_ignore.replace("!/results/reference/", f"!/{rel}/"))
+    shutil.copy(os.path.join(c.src, "results", "reference", ".gitignore"), os.path.join(orig, rel, ".gitignore"))
+    # 1) Run, stopped by SIGTERM to the process group in the middle of A's third segment.
+    ra = os.path.join(orig, rel, "A", "r0")
+    run_until(c, orig, cfg, intermediate_at_least(os.path.join(ra, "work", "e0000030"), 25), signal.SIGTERM, "sigterm")
+    check(not os.path.exists(os.path.join(ra, "progress", "e0000030.json"))
+          and not os.path.exists(os.path.join(ra, "snapshots", "e0000030.h5")), "the stopped segment left its output")
+    att = json.load(open(os.path.join(ra, "work", "e0000030", "attempts.json")))
+    check([t["status"] for t in att] == ["terminated"], f"the stopped segment's attempts: {att}")
+    # 2) What is committed: `git add -A` under the ignore files stages exactly the verified files
+    #    of every chain (config, snapshots and records of finished segments; no work/, logs,
+    #    temporaries, records without their snapshot).
+    lister = [PY, os.path.join(c.src, "workflow", "scripts", "chain_state.py"), "files", rel]
+    verified = subprocess.run(lister, cwd=orig, capture_output=True, text=True, check=True).stdout.split()
+    check(os.path.join(rel, "A", "r0", "progress", "e0000020.json") in verified
+          and not any("e0000030" in f and "/A/" in f for f in verified), f"verified files: {verified}")
+    git(orig, "add", "-A")
+    staged = set(git(orig, "diff", "--cached", "--name-only").split())
+    want = set(verified) | {".gitignore", os.path.join(rel, ".gitignore")}
+    check(staged == want, f"staged files differ from the verified ones: extra {sorted(staged - want)}, "
+                          f"missing {sorted(want - staged)}")
+    git(orig, "commit", "-q", "-m", "a piece of the run")
+    committed = {f: open(os.path.join(orig, f), "rb").read() for f in verified}
+    n_seg = sum(1 for f in verified if "/progress/" in f)
+    print(f"  committed {len(verified)} files ({n_seg} finished segments); work/, logs and the rest ignored")
+    # 3) A fresh clone with scrambled modification times.
+    git(base, "clone", "-q", orig, clone)
+    check(not os.path.exists(os.path.join(clone, ".snakemake")), "the clone has Snakemake metadata")
+    t0 = time.time_ns()
+    for i, f in enumerate(verified):  # in chain order per chain: the later, the older
+        os.utime(os.path.join(clone, f), ns=(t0, t0 - i * 1_000_000_000))
+    # 3a) The dry run plans none of the committed outputs again (without the repair of the
+    #     modification times, every segment is planned: its input is newer than its output).
+    p = c.smk(clone, cfg["_path"], ["-n", "summary"])
+    done_jobs = committed_chain_jobs(verified, rel)
+    planned = planned_chain_jobs(p.stdout)
+    check(planned and not planned & done_jobs, f"the dry run in the clone plans committed jobs again: "
+                                              f"{sorted(planned & done_jobs)}\n{p.stdout[-3000:]}")
+    all_segments = {("segment", v, 0, b) for v in variant_names(cfg) for b in expected_bounds(cfg)[0][1:]}
+    check(planned == all_segments - done_jobs, f"the dry run plans {sorted(planned)}, expected the "
+                                               f"segments not committed {sorted(all_segments - done_jobs)}")
+    check("restored the modification-time order" in p.stdout + p.stderr, "the workflow does not say it repaired times")
+    # 3b) A configuration that differs from the committed one is refused (the clone has no
+    #     record of config.json, so Snakemake could not see the change); in the original
+    #     folder Snakemake has one and plans the chain again (not refused).
+    other = dict(cfg)
+    other.pop("_path")
+    other["model"] = {"config_version": 1, "system": {"n0": 22}, "dem": {"model": "ballistic"}}
+    other_path = os.path.join(base, "other.yaml")
+    yaml.safe_dump(other, open(other_path, "w"))
+    p = c.smk(clone, other_path, ["-n", "summary"], expect_ok=False)
+    line = next((ln for ln in (p.stdout + p.stderr).splitlines() if "config.json" in ln and "system.n0" in ln), "")
+    check(p.returncode != 0 and "delete" in line, f"a changed configuration is not refused in the clone:\n"
+                                                  f"{(p.stdout + p.stderr)[-2000:]}")
+    print(f"  changed configuration refused: {line.strip()[:160]}")
+    p = c.smk(orig, other_path, ["-n", "summary"])
+    check(("segment", "A", 0, 10) in planned_chain_jobs(p.stdout),
+          "in the original folder a changed configuration does not rerun the chain")
+    # 4) The real run in the clone continues: the finished segments unchanged byte for byte and
+    #    never run (no log of theirs: logs are not committed), every other segment run.
+    c.smk(clone, cfg["_path"], ["summary"])
+    for f, data in committed.items():
+        check(open(os.path.join(clone, f), "rb").read() == data, f"{f} changed in the clone")
+    logs = {os.path.basename(x) for x in glob.glob(os.path.join(clone, rel, "logs", "segment", "*.log"))}
+    bounds = expected_bounds(cfg)[0]
+    for pop in variant_names(cfg):
+        for b in bounds[1:]:
+            done = os.path.join(rel, pop, "r0", "progress", f"e{b:07d}.json") in committed
+            ran = f"{pop}_r0_e{b:07d}.log" in logs
+            check(ran != done, f"{pop} segment -> {b}: committed {done}, run in the clone {ran}")
+    rec = json.load(open(os.path.join(clone, rel, "A", "r0", "progress", "e0000030.json")))
+    check(rec["resumed_from_event"] is None and len(rec["attempts"]) == 1, "the clone's segment -> 30 resumed?")
+    p = c.smk(clone, cfg["_path"], ["-n", "summary"])
+    check("Nothing to be done" in p.stdout + p.stderr, f"the clone has work left after its run:\n{p.stdout[-2000:]}")
+    # 5) The original folder resumes its stopped segment from work/; both end with the same result.
+    c.smk(orig, cfg["_path"], ["summary"])
+    att = json.load(open(os.path.join(ra, "progress", "e0000030.json")))["attempts"]
+    check([t["status"] for t in att] == ["terminated", "finished"], f"segment -> 30 attempts {att}")
+    n = compare_runs(orig, clone, cfg, "the original folder's continuation")
+    print(f"  the clone continued from {n_seg} committed segments and equals the original's continuation "
+          f"({n} snapshots, histories, tables, fits, summary)")
 
 
 # ---------------------------------------------------------------- variants
@@ -759,7 +900,7 @@ def t_slurm(c):
 
 
 TESTS = {"dryrun": t_dryrun, "lint": t_lint, "schema": t_schema, "e2e": t_e2e, "e2e-dem": t_e2e_dem,
-         "resume": t_resume, "slurm": t_slurm, "variants": t_variants}
+         "resume": t_resume, "slurm": t_slurm, "variants": t_variants, "clone": t_clone}
 
 
 def main():

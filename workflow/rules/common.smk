@@ -350,3 +350,71 @@ onstart:
         for _folder in _orphan_folders():
             for _p in remove_stale_temporaries(_folder):
                 logger.info(f"shearagg: removed {_p}, an orphaned temporary of an interrupted job")
+
+
+# ------------------------------------------------------------------ committed runs
+# A run committed to git (results/reference) continues from a fresh clone (docs/workflow.md,
+# "Committed runs"): the clone gives its files arbitrary modification times, and Snakemake
+# 7.21 reruns a job whose input is newer than its output (with no .snakemake metadata its
+# other rerun triggers do not fire). Before the DAG is built, every chain's finished
+# segments are verified by content (the sha256 of config, start snapshot and end snapshot in
+# each progress record, workflow/scripts/chain_state.py) and files older than the files they
+# were made from get those files' times. A chain's config.json that differs from this
+# workflow's configuration stops the run when Snakemake has no record of the file (a clone:
+# it could not see the change and would continue the chain with the other configuration).
+def _snakemake_has_record(path):
+    """Whether .snakemake/metadata records `path` (persistence._record_path of Snakemake 7.21)."""
+    from base64 import urlsafe_b64encode
+
+    b64 = urlsafe_b64encode(str(path).encode()).decode()
+    parts = [b64[i : i + 254] for i in range(0, len(b64), 254)]
+    parts = ["@" + s for s in parts[:-1]] + [parts[-1]]
+    return os.path.exists(os.path.join(".snakemake", "metadata", *parts))
+
+
+def _first_difference(a, b, prefix=""):
+    if isinstance(a, dict) and isinstance(b, dict):
+        for key in sorted(set(a) | set(b)):
+            if a.get(key) != b.get(key):
+                return _first_difference(a.get(key), b.get(key), f"{prefix}{key}.")
+    return (prefix[:-1] or "(top level)", a, b)
+
+
+def _restore_committed_chains():
+    import sys as _sys
+
+    _sys.path.insert(0, SCRIPTS)
+    from chain_state import Chain
+
+    bounds = set(BOUNDS)
+    for p, k in all_runs():
+        rd = rdir(p, k)
+        cfg_path = os.path.join(rd, "config.json")
+        try:
+            with open(cfg_path, encoding="utf-8") as f:
+                doc = json.load(f)
+        except (OSError, ValueError):
+            continue  # not started (or unreadable: run_config rewrites it)
+        want = run_config_doc(p, k)
+        if doc != want:
+            if not _snakemake_has_record(cfg_path):
+                key, have, new = _first_difference(doc, want)
+                raise WorkflowError(
+                    f"{cfg_path}: key '{key}' is {json.dumps(have)} there but {json.dumps(new)} in the "
+                    f"workflow configuration ({CONFIG_SOURCE}), and Snakemake has no record of the file "
+                    f"(a clone or a copy), so it would continue the chain with another configuration: "
+                    f"restore the configuration, or delete {rd}/ to start that realization again"
+                )
+            continue  # Snakemake's params trigger reruns run_config, then the whole chain
+        changed = Chain(rd, bounds).repair_mtimes()
+        if changed:
+            logger.info(
+                f"shearagg: {rd}: restored the modification-time order of {len(changed)} committed "
+                "file(s) (verified by the sha256 in the progress records)"
+            )
+
+
+from snakemake.common import Mode as _Mode
+
+if workflow.mode == _Mode.default:
+    _restore_committed_chains()

@@ -39,7 +39,7 @@ from datetime import datetime, timezone
 from wfutil import WorkflowScriptError, atomic_path, read_snapshot, write_json
 
 PROG = "run_segment"
-RECORD_FORMAT, RECORD_VERSION = "shearagg-segment-record", 2  # 2: with "attempts"
+RECORD_FORMAT, RECORD_VERSION = "shearagg-segment-record", 3  # 2: with "attempts"; 3: with the sha256 of its files
 
 
 class Terminated(Exception):
@@ -121,6 +121,7 @@ class Segment:
         for tmp in glob.glob(os.path.join(a.work, ".*.tmp*")):  # a killed tool's temporary file
             os.remove(tmp)
         write_json(marker, ident)
+        self.ident = ident
         self.load_attempts()
         best = (a.start, a.snapshot)
         t_start = list(start["history"]["time"])
@@ -275,17 +276,24 @@ class Segment:
             "wall_s_this_attempt": wall, "dem_wall_s_this_attempt": dem_wall,
             "started": attempts[0]["started"], "started_this_attempt": started, "finished": now_iso(),
             "seed": int(final["attrs"]["seed"]), "population": final["attrs"]["population"],
+            # what the segment ran from and what it wrote: a committed run is verified by these
+            # (workflow/scripts/chain_state.py, docs/workflow.md "Committed runs")
+            "inputs": {"config_sha256": self.ident["config_sha256"],
+                       "start_snapshot_sha256": self.ident["start_snapshot_sha256"]},
+            "snapshot_sha256": sha256(cur),
         }
         if Counter(rows) != outcomes + Counter(r for t in attempts[:-1] for r in
                                                 rows[t["events"][0] - a.start:t["events"][1] - a.start]):
             raise WorkflowScriptError("the outcomes of this attempt differ from the final history's")
-        write_json(a.progress, record)
         if cur == a.snapshot:  # empty segment cannot happen (start < end), but stay safe
             raise WorkflowScriptError("empty segment")
         # Copy (temp + rename) rather than move: if this process dies before the work
         # folder is cleaned, a restart still finds the segment's last snapshot in work/.
+        # The record is written last: it marks the segment as finished (a snapshot without
+        # its record is not, and its segment runs again).
         with atomic_path(a.out) as tmp:
             shutil.copyfile(cur, tmp)
+        write_json(a.progress, record)
         if keep:
             if os.path.isdir(a.keep_dir):
                 shutil.rmtree(a.keep_dir)

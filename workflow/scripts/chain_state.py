@@ -1,0 +1,187 @@
+#!/usr/bin/env python3
+"""The finished part of every Monte Carlo chain of a run, verified by content (sha256), and
+the repair of its files' modification times after a `git clone` (docs/workflow.md,
+"Committed runs").
+
+A finished segment of a chain `<run>/<variant>/r<k>/` is a progress record
+`progress/e<end>.json` (format_version >= 3) whose `inputs` give the sha256 of the
+configuration (`config.json`) and of the start snapshot it ran from and whose
+`snapshot_sha256` is that of `snapshots/e<end>.h5`. run_segment.py writes the record last,
+after the snapshot, so a record is the mark of a finished segment; the chain is finished up
+to the last segment whose record matches its files, each link continuing the one before
+(from `snapshots/e0000000.h5`).
+
+Snakemake 7.21 decides by modification times: a job whose inputs are newer than its outputs
+runs again, and a fresh clone (or a copy) gives the files arbitrary times. Without its
+.snakemake metadata the other rerun triggers (params, input, code, software-env) do not fire
+(there is no record to differ from), so the times are all that matters. `repair_mtimes`
+puts the verified files of each chain back in chain order: a file older than the file it was
+made from gets that file's time (equal times are "not newer" to Snakemake). Files in order
+are not touched, so a local run that never left its folder sees no change.
+
+    chain_state.py files RUN_DIR    the verified files of every chain, one per line (to commit:
+                                    git add $(/usr/bin/python3 workflow/scripts/chain_state.py files results/reference))
+    chain_state.py show RUN_DIR     per chain: finished up to which event, and what is not verified
+"""
+import glob
+import hashlib
+import json
+import os
+import re
+import sys
+
+RECORD_FORMAT = "shearagg-segment-record"
+MIN_RECORD_VERSION = 3  # the first with the sha256 of the segment's inputs and output
+
+
+def sha256(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def _tag(n):
+    return f"e{int(n):07d}"
+
+
+class Chain:
+    """The verified finished part of one chain folder."""
+
+    def __init__(self, rdir, bounds=None):
+        self.rdir = rdir
+        self.config = os.path.join(rdir, "config.json")
+        self.links = []  # [(start, end, start snapshot, end snapshot, record)], in chain order
+        self.unverified = []  # (path, why) for records that exist but do not continue the chain
+        self._hash = {}
+        self._verify(bounds)
+
+    def _sha(self, path):
+        if path not in self._hash:
+            self._hash[path] = sha256(path)
+        return self._hash[path]
+
+    def snapshot(self, n):
+        return os.path.join(self.rdir, "snapshots", _tag(n) + ".h5")
+
+    def record(self, n):
+        return os.path.join(self.rdir, "progress", _tag(n) + ".json")
+
+    def _records(self):
+        out = {}
+        for p in glob.glob(os.path.join(glob.escape(self.rdir), "progress", "e*.json")):
+            m = re.fullmatch(r"e(\d{7})\.json", os.path.basename(p))
+            if not m:
+                continue
+            try:
+                with open(p, encoding="utf-8") as f:
+                    out[int(m.group(1))] = json.load(f)
+            except (OSError, ValueError) as e:
+                self.unverified.append((p, f"unreadable: {e}"))
+        return out
+
+    def _verify(self, bounds):
+        if not os.path.isfile(self.config) or not os.path.isfile(self.snapshot(0)):
+            return
+        recs = self._records()
+        by_start = {}
+        for end, r in recs.items():
+            by_start.setdefault(r.get("start"), []).append(end)
+        cur = 0
+        while True:
+            ends = [e for e in by_start.get(cur, []) if e > cur]
+            if not ends:
+                break
+            end = min(ends)
+            why = self._check(recs[end], cur, end, bounds)
+            if why:
+                self.unverified.append((self.record(end), why))
+                break
+            self.links.append((cur, end, self.snapshot(cur), self.snapshot(end), self.record(end)))
+            cur = end
+        done = {link[1] for link in self.links}
+        for end in sorted(recs):
+            if end not in done and not any(p == self.record(end) for p, _ in self.unverified):
+                self.unverified.append((self.record(end), f"does not continue the chain finished up to event {cur}"))
+
+    def _check(self, r, start, end, bounds):
+        """Why the record of segment start -> end does not verify (None if it does)."""
+        if r.get("format") != RECORD_FORMAT or not isinstance(r.get("format_version"), int):
+            return "not a segment record"
+        if r["format_version"] < MIN_RECORD_VERSION:
+            return f"format_version {r['format_version']} has no sha256 of its files (needs {MIN_RECORD_VERSION})"
+        if r.get("end") != end:
+            return f"its 'end' is {r.get('end')}, its name says {end}"
+        if bounds is not None and (start not in bounds or end not in bounds
+                                   or any(start < b < end for b in bounds)):
+            return f"segment {start} -> {end} is not one of this run's segments"
+        snap = self.snapshot(end)
+        if not os.path.isfile(snap):
+            return f"{snap} is missing"
+        inp = r.get("inputs") or {}
+        if inp.get("config_sha256") != self._sha(self.config):
+            return f"it ran with another {self.config}"
+        if inp.get("start_snapshot_sha256") != self._sha(self.snapshot(start)):
+            return f"it ran from another {self.snapshot(start)}"
+        if r.get("snapshot_sha256") != self._sha(snap):
+            return f"{snap} is not the snapshot it wrote"
+        return None
+
+    @property
+    def finished_event(self):
+        return self.links[-1][1] if self.links else 0
+
+    def files(self):
+        """The verified files in chain order: config, e0, then per segment snapshot and record."""
+        if not self.links:
+            return []
+        out = [self.config, self.snapshot(0)]
+        for _, _, _, snap, rec in self.links:
+            out += [snap, rec]
+        return out
+
+    def repair_mtimes(self):
+        """Give every verified file at least the time of the files it was made from; returns
+        the files changed. config.json -> e0 (init_population), then config.json and
+        e<start> -> e<end> and its record (segment)."""
+        changed = []
+
+        def at_least(path, t_ns):
+            if os.stat(path).st_mtime_ns < t_ns:
+                os.utime(path, ns=(os.stat(path).st_atime_ns, t_ns))
+                changed.append(path)
+
+        if not self.links:
+            return changed
+        t_cfg = os.stat(self.config).st_mtime_ns
+        at_least(self.snapshot(0), t_cfg)
+        for _, _, start_snap, snap, rec in self.links:
+            t_in = max(t_cfg, os.stat(start_snap).st_mtime_ns)
+            at_least(snap, t_in)
+            at_least(rec, t_in)
+        return changed
+
+
+def chains(run_dir):
+    return sorted(os.path.dirname(c) for c in glob.glob(os.path.join(glob.escape(run_dir), "*", "r*", "config.json")))
+
+
+def main(argv):
+    if len(argv) != 3 or argv[1] not in ("files", "show") or not os.path.isdir(argv[2]):
+        print(__doc__.strip(), file=sys.stderr)
+        return 2
+    for rd in chains(argv[2]):
+        c = Chain(rd)
+        if argv[1] == "files":
+            for f in c.files():
+                print(f)
+        else:
+            print(f"{rd}: finished up to event {c.finished_event} ({len(c.links)} segments verified)")
+        for path, why in c.unverified:
+            print(f"chain_state: {path}: not verified: {why}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
