@@ -782,6 +782,17 @@ def t_clone(c):
             check(ran != done, f"{pop} segment -> {b}: committed {done}, run in the clone {ran}")
     rec = json.load(open(os.path.join(clone, rel, "A", "r0", "progress", "e0000030.json")))
     check(rec["resumed_from_event"] is None and len(rec["attempts"]) == 1, "the clone's segment -> 30 resumed?")
+    # Every record has each event's pair sizes, outcome and cost (docs/workflow.md "Outputs").
+    for pr in glob.glob(os.path.join(clone, rel, "*", "r0", "progress", "e*.json")):
+        r = json.load(open(pr))
+        cols = r["event_costs_columns"]
+        rows = [dict(zip(cols, x)) for x in r["event_costs"]]
+        outc = {}
+        for x in rows:
+            outc[x["outcome"]] = outc.get(x["outcome"], 0) + 1
+        check([x["event"] for x in rows] == list(range(r["start"], r["end"])) and outc == r["outcomes"]
+              and all(x["size_i"] >= 1 and x["size_j"] >= 1 and x["wall_s"] >= x["dem_wall_s"] >= 0 for x in rows),
+              f"{pr}: event costs {rows}")
     p = c.smk(clone, cfg["_path"], ["-n", "summary"])
     check("Nothing to be done" in p.stdout + p.stderr, f"the clone has work left after its run:\n{p.stdout[-2000:]}")
     # 5) The original folder resumes its stopped segment from work/; both end with the same result.

@@ -368,7 +368,7 @@ def _snakemake_has_record(path):
 
     b64 = urlsafe_b64encode(str(path).encode()).decode()
     parts = [b64[i : i + 254] for i in range(0, len(b64), 254)]
-    parts = ["@" + s for s in parts[:-1]] + [parts[-1]]
+    parts = [*(f"@{s}" for s in parts[:-1]), parts[-1]]
     return os.path.exists(os.path.join(".snakemake", "metadata", *parts))
 
 

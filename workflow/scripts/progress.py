@@ -2,7 +2,10 @@
 """Show the progress of a workflow run: per realization, events done, simulated time,
 largest aggregate, segments done and wall time, plus the segment that is running now.
 
-Usage: /usr/bin/python3 workflow/scripts/progress.py results/quick   (repeat, or use `watch -n 10 ...`)
+Usage: /usr/bin/python3 workflow/scripts/progress.py [--costs] results/quick   (repeat, or `watch -n 10 ...`)
+--costs adds the cost per event class: per variant and pair size P_i + P_j (classes 2, 3-4, 5-8, ...),
+the events, their mean DEM and wall time and the total wall time (the records' event_costs,
+format_version 3; segments without them are left out and counted).
 Reads only finished segment records (<variant>/r<k>/progress/*.json) and the running segments'
 logs (logs/segment/*.log), so it is safe to call while the workflow runs.
 """
@@ -21,12 +24,46 @@ def last_line(path):
         return ""
 
 
+def size_class(n):
+    """Pair size classes 2, 3-4, 5-8, ..., (2^(m-1), 2^m]."""
+    hi = 2
+    while hi < n:
+        hi *= 2
+    return (hi // 2 + 1 if hi > 2 else 2, hi)
+
+
+def print_costs(recs_by_chain):
+    table, missing = {}, 0
+    for (pop, _real), recs in recs_by_chain.items():
+        for r in recs:
+            if "event_costs" not in r:
+                missing += 1
+                continue
+            cols = r["event_costs_columns"]
+            for row in r["event_costs"]:
+                e = dict(zip(cols, row))
+                t = table.setdefault((pop, size_class(e["size_i"] + e["size_j"])), [0, 0.0, 0.0])
+                t[0] += 1
+                t[1] += e["dem_wall_s"]
+                t[2] += e["wall_s"]
+    print()
+    print(f"{'variant':7} {'P_i+P_j':>9} {'events':>7} {'DEM s/event':>11} {'wall s/event':>12} {'wall (s)':>9}")
+    for (pop, (lo, hi)), (n, dem, wall) in sorted(table.items()):
+        label = f"{lo}" if lo == hi else f"{lo}-{hi}"
+        print(f"{pop:7} {label:>9} {n:>7} {dem / n:>11.3g} {wall / n:>12.3g} {wall:>9.1f}")
+    if missing:
+        print(f"({missing} segment(s) without per-event costs: records older than format_version 3)")
+
+
 def main(argv):
+    costs = "--costs" in argv[1:]
+    argv = [a for a in argv if a != "--costs"]
     if len(argv) != 2 or not os.path.isdir(argv[1]):
         print(__doc__.strip(), file=sys.stderr)
         return 2
     run_dir = argv[1]
     rows = []
+    recs_by_chain = {}
     # every <variant>/r<k>/ chain folder (one with a config.json)
     chains = glob.glob(os.path.join(run_dir, "*", "r*", "config.json"))
     for rd in sorted(os.path.dirname(c) for c in chains):
@@ -39,6 +76,7 @@ def main(argv):
             except (OSError, ValueError):
                 pass
         recs.sort(key=lambda r: r["end"])
+        recs_by_chain[(pop, real)] = recs
         last = recs[-1] if recs else None
         running = ""
         for work in glob.glob(os.path.join(rd, "work", "e*")):
@@ -60,6 +98,8 @@ def main(argv):
             print(f"{pop:{w}} {real:4} {'0':>6}/{'?':<6} (no segment finished yet)")
         if running:
             print(f"         running: {running}")
+    if costs:
+        print_costs(recs_by_chain)
     return 0
 
 

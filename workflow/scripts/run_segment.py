@@ -123,6 +123,7 @@ class Segment:
         write_json(marker, ident)
         self.ident = ident
         self.load_attempts()
+        self.load_events(a.start)
         best = (a.start, a.snapshot)
         t_start = list(start["history"]["time"])
         for path in glob.glob(os.path.join(a.work, "e*.h5")):
@@ -166,6 +167,32 @@ class Segment:
             if t.get("status") == "running":
                 t["status"] = "killed"
         self.attempts = att
+
+    # -- per-event costs --------------------------------------------------------
+    def events_path(self):
+        return os.path.join(self.a.work, "events.json")
+
+    def load_events(self, upto):
+        """Per-event costs of the earlier attempts (work/events.json), kept for the events
+        before `upto` (those the resumed attempt does not run again)."""
+        try:
+            with open(self.events_path(), encoding="utf-8") as f:
+                ev = json.load(f)
+            if not isinstance(ev, list):
+                raise ValueError("not a list")
+        except FileNotFoundError:
+            ev = []
+        except (OSError, ValueError) as e:
+            self.say(f"ignoring {self.events_path()}: {e} (the earlier events' costs are lost)")
+            ev = []
+        self.events = [e for e in ev if isinstance(e, dict) and self.a.start <= e.get("event", -1) < upto]
+
+    def add_event(self, entry):
+        self.events = [e for e in self.events if e["event"] != entry["event"]] + [entry]
+        try:
+            write_json(self.events_path(), self.events)
+        except OSError as e:
+            self.say(f"cannot write {self.events_path()}: {e}")
 
     def begin_attempt(self, n):
         self.attempts.append({"attempt": len(self.attempts) + 1, "status": "running", "from_event": n,
@@ -221,6 +248,7 @@ class Segment:
         t0 = time.monotonic()
         started = now_iso()
         n, cur = self.start_state()
+        self.load_events(n)
         self.begin_attempt(n)
         resumed = n if n != a.start else None
         self.say(f"segment events {a.start} -> {a.end} (of {a.total}); "
@@ -234,7 +262,10 @@ class Segment:
             enc = os.path.join(a.work, f"enc{n:07d}.h5")
             demlog = os.path.join(a.work, f"dem{n:07d}.log")
             nxt = os.path.join(a.work, f"e{n + 1:07d}.h5")
+            t_ev = time.monotonic()
             self.run("mc-schedule", ["--config", a.config, "--snapshot", cur, "--out", ev], n)
+            with open(ev, encoding="utf-8") as f:
+                pair_sizes = [int(x) for x in json.load(f)["sizes"]]
             dt = self.run("dem-encounter", ["--config", a.config, "--snapshot", cur, "--event", ev,
                                             "--out", enc], n, stderr_path=demlog)
             dem_wall += dt
@@ -243,7 +274,9 @@ class Segment:
             s = read_snapshot(nxt)
             outcome = s["history"]["outcome"][-1]
             outcomes[outcome] += 1
-            self.say(f"event {n}: {outcome}, N_a = {len(s['sizes'])}, largest P = {int(s['sizes'].max())}, "
+            self.add_event({"event": n, "sizes": pair_sizes, "outcome": outcome, "dem_wall_s": round(dt, 3),
+                            "wall_s": round(time.monotonic() - t_ev, 3)})
+            self.say(f"event {n}: pair {pair_sizes[0]}+{pair_sizes[1]}, {outcome}, N_a = {len(s['sizes'])}, largest P = {int(s['sizes'].max())}, "
                      f"gammadot*t = {s['attrs']['time'] * s['attrs']['shear_rate']:.6g}, DEM {dt:.2f} s")
             if not keep:
                 for p in (ev, enc, demlog):
@@ -281,6 +314,10 @@ class Segment:
             "inputs": {"config_sha256": self.ident["config_sha256"],
                        "start_snapshot_sha256": self.ident["start_snapshot_sha256"]},
             "snapshot_sha256": sha256(cur),
+            # every event's pair sizes P_i, P_j, outcome and cost (s): the wall time per event class
+            "event_costs": [[e["event"], e["sizes"][0], e["sizes"][1], e["outcome"], e["dem_wall_s"], e["wall_s"]]
+                       for e in sorted(self.events, key=lambda e: e["event"])],
+            "event_costs_columns": ["event", "size_i", "size_j", "outcome", "dem_wall_s", "wall_s"],
         }
         if Counter(rows) != outcomes + Counter(r for t in attempts[:-1] for r in
                                                 rows[t["events"][0] - a.start:t["events"][1] - a.start]):
