@@ -791,7 +791,8 @@ def t_clone(c):
         for x in rows:
             outc[x["outcome"]] = outc.get(x["outcome"], 0) + 1
         check([x["event"] for x in rows] == list(range(r["start"], r["end"])) and outc == r["outcomes"]
-              and all(x["size_i"] >= 1 and x["size_j"] >= 1 and x["wall_s"] >= x["dem_wall_s"] >= 0 for x in rows),
+              and all(x["size_i"] >= 1 and x["size_j"] >= 1 and x["wall_s"] >= x["dem_wall_s"] >= 0
+                  and x["dem_cpu_s"] > 0 for x in rows),
               f"{pr}: event costs {rows}")
     p = c.smk(clone, cfg["_path"], ["-n", "summary"])
     check("Nothing to be done" in p.stdout + p.stderr, f"the clone has work left after its run:\n{p.stdout[-2000:]}")

@@ -28,6 +28,7 @@ import hashlib
 import json
 import os
 import re
+import resource
 import shutil
 import signal
 import subprocess
@@ -75,6 +76,7 @@ class Segment:
     def run(self, name, args, event, stderr_path=None):
         cmd = [self.tool(name)] + args
         t0 = time.monotonic()
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         try:
             if stderr_path:
                 with open(stderr_path, "w", encoding="utf-8") as err:
@@ -93,6 +95,9 @@ class Segment:
             raise WorkflowScriptError(
                 f"{name} failed at event {event} with exit code {p.returncode}: " + " | ".join(tail)
                 + f" (command: {' '.join(cmd)}; per-event files kept in {self.a.work})")
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        # CPU time of the tool (user + system): the cost independent of the machine's load
+        self.last_cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
         return time.monotonic() - t0
 
     # -- resume ---------------------------------------------------------------
@@ -269,15 +274,16 @@ class Segment:
             dt = self.run("dem-encounter", ["--config", a.config, "--snapshot", cur, "--event", ev,
                                             "--out", enc], n, stderr_path=demlog)
             dem_wall += dt
+            dem_cpu = self.last_cpu
             self.run("population-update", ["--config", a.config, "--snapshot", cur, "--event", ev,
                                            "--encounter", enc, "--out", nxt], n)
             s = read_snapshot(nxt)
             outcome = s["history"]["outcome"][-1]
             outcomes[outcome] += 1
             self.add_event({"event": n, "sizes": pair_sizes, "outcome": outcome, "dem_wall_s": round(dt, 3),
-                            "wall_s": round(time.monotonic() - t_ev, 3)})
+                            "dem_cpu_s": round(dem_cpu, 3), "wall_s": round(time.monotonic() - t_ev, 3)})
             self.say(f"event {n}: pair {pair_sizes[0]}+{pair_sizes[1]}, {outcome}, N_a = {len(s['sizes'])}, largest P = {int(s['sizes'].max())}, "
-                     f"gammadot*t = {s['attrs']['time'] * s['attrs']['shear_rate']:.6g}, DEM {dt:.2f} s")
+                     f"gammadot*t = {s['attrs']['time'] * s['attrs']['shear_rate']:.6g}, DEM {dt:.2f} s (CPU {dem_cpu:.2f} s)")
             if not keep:
                 for p in (ev, enc, demlog):
                     os.remove(p)
@@ -315,9 +321,11 @@ class Segment:
                        "start_snapshot_sha256": self.ident["start_snapshot_sha256"]},
             "snapshot_sha256": sha256(cur),
             # every event's pair sizes P_i, P_j, outcome and cost (s): the wall time per event class
-            "event_costs": [[e["event"], e["sizes"][0], e["sizes"][1], e["outcome"], e["dem_wall_s"], e["wall_s"]]
-                       for e in sorted(self.events, key=lambda e: e["event"])],
-            "event_costs_columns": ["event", "size_i", "size_j", "outcome", "dem_wall_s", "wall_s"],
+            # (dem_cpu_s: user + system CPU time of dem-encounter; null for an event run before
+            # this column existed)
+            "event_costs": [[e["event"], e["sizes"][0], e["sizes"][1], e["outcome"], e["dem_wall_s"],
+                             e.get("dem_cpu_s"), e["wall_s"]] for e in sorted(self.events, key=lambda e: e["event"])],
+            "event_costs_columns": ["event", "size_i", "size_j", "outcome", "dem_wall_s", "dem_cpu_s", "wall_s"],
         }
         if Counter(rows) != outcomes + Counter(r for t in attempts[:-1] for r in
                                                 rows[t["events"][0] - a.start:t["events"][1] - a.start]):
