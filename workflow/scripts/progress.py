@@ -42,15 +42,20 @@ def print_costs(recs_by_chain):
             cols = r["event_costs_columns"]
             for row in r["event_costs"]:
                 e = dict(zip(cols, row))
-                t = table.setdefault((pop, size_class(e["size_i"] + e["size_j"])), [0, 0.0, 0.0])
+                t = table.setdefault((pop, size_class(e["size_i"] + e["size_j"])), [0, 0.0, 0.0, 0, 0.0])
                 t[0] += 1
                 t[1] += e["dem_wall_s"]
                 t[2] += e["wall_s"]
+                if e.get("dem_cpu_s") is not None:  # (not in the first records of format 3)
+                    t[3] += 1
+                    t[4] += e["dem_cpu_s"]
     print()
-    print(f"{'variant':7} {'P_i+P_j':>9} {'events':>7} {'DEM s/event':>11} {'wall s/event':>12} {'wall (s)':>9}")
-    for (pop, (lo, hi)), (n, dem, wall) in sorted(table.items()):
+    print(f"{'variant':7} {'P_i+P_j':>9} {'events':>7} {'DEM s/event':>11} {'wall s/event':>12} {'wall (s)':>9} "
+          f"{'DEM CPU s/event (n)':>19}")
+    for (pop, (lo, hi)), (n, dem, wall, ncpu, cpu) in sorted(table.items()):
         label = f"{lo}" if lo == hi else f"{lo}-{hi}"
-        print(f"{pop:7} {label:>9} {n:>7} {dem / n:>11.3g} {wall / n:>12.3g} {wall:>9.1f}")
+        cpu_txt = f"{cpu / ncpu:.3g} ({ncpu})" if ncpu else "-"
+        print(f"{pop:7} {label:>9} {n:>7} {dem / n:>11.3g} {wall / n:>12.3g} {wall:>9.1f} {cpu_txt:>19}")
     if missing:
         print(f"({missing} segment(s) without per-event costs: records older than format_version 3)")
 
