@@ -28,6 +28,7 @@ import hashlib
 import json
 import os
 import re
+import resource
 import shutil
 import signal
 import subprocess
@@ -39,7 +40,7 @@ from datetime import datetime, timezone
 from wfutil import WorkflowScriptError, atomic_path, read_snapshot, write_json
 
 PROG = "run_segment"
-RECORD_FORMAT, RECORD_VERSION = "shearagg-segment-record", 2  # 2: with "attempts"
+RECORD_FORMAT, RECORD_VERSION = "shearagg-segment-record", 3  # 2: with "attempts"; 3: with the sha256 of its files
 
 
 class Terminated(Exception):
@@ -75,6 +76,7 @@ class Segment:
     def run(self, name, args, event, stderr_path=None):
         cmd = [self.tool(name)] + args
         t0 = time.monotonic()
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         try:
             if stderr_path:
                 with open(stderr_path, "w", encoding="utf-8") as err:
@@ -93,6 +95,9 @@ class Segment:
             raise WorkflowScriptError(
                 f"{name} failed at event {event} with exit code {p.returncode}: " + " | ".join(tail)
                 + f" (command: {' '.join(cmd)}; per-event files kept in {self.a.work})")
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        # CPU time of the tool (user + system): the cost independent of the machine's load
+        self.last_cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
         return time.monotonic() - t0
 
     # -- resume ---------------------------------------------------------------
@@ -121,7 +126,9 @@ class Segment:
         for tmp in glob.glob(os.path.join(a.work, ".*.tmp*")):  # a killed tool's temporary file
             os.remove(tmp)
         write_json(marker, ident)
+        self.ident = ident
         self.load_attempts()
+        self.load_events(a.start)
         best = (a.start, a.snapshot)
         t_start = list(start["history"]["time"])
         for path in glob.glob(os.path.join(a.work, "e*.h5")):
@@ -165,6 +172,32 @@ class Segment:
             if t.get("status") == "running":
                 t["status"] = "killed"
         self.attempts = att
+
+    # -- per-event costs --------------------------------------------------------
+    def events_path(self):
+        return os.path.join(self.a.work, "events.json")
+
+    def load_events(self, upto):
+        """Per-event costs of the earlier attempts (work/events.json), kept for the events
+        before `upto` (those the resumed attempt does not run again)."""
+        try:
+            with open(self.events_path(), encoding="utf-8") as f:
+                ev = json.load(f)
+            if not isinstance(ev, list):
+                raise ValueError("not a list")
+        except FileNotFoundError:
+            ev = []
+        except (OSError, ValueError) as e:
+            self.say(f"ignoring {self.events_path()}: {e} (the earlier events' costs are lost)")
+            ev = []
+        self.events = [e for e in ev if isinstance(e, dict) and self.a.start <= e.get("event", -1) < upto]
+
+    def add_event(self, entry):
+        self.events = [e for e in self.events if e["event"] != entry["event"]] + [entry]
+        try:
+            write_json(self.events_path(), self.events)
+        except OSError as e:
+            self.say(f"cannot write {self.events_path()}: {e}")
 
     def begin_attempt(self, n):
         self.attempts.append({"attempt": len(self.attempts) + 1, "status": "running", "from_event": n,
@@ -220,6 +253,7 @@ class Segment:
         t0 = time.monotonic()
         started = now_iso()
         n, cur = self.start_state()
+        self.load_events(n)
         self.begin_attempt(n)
         resumed = n if n != a.start else None
         self.say(f"segment events {a.start} -> {a.end} (of {a.total}); "
@@ -233,17 +267,23 @@ class Segment:
             enc = os.path.join(a.work, f"enc{n:07d}.h5")
             demlog = os.path.join(a.work, f"dem{n:07d}.log")
             nxt = os.path.join(a.work, f"e{n + 1:07d}.h5")
+            t_ev = time.monotonic()
             self.run("mc-schedule", ["--config", a.config, "--snapshot", cur, "--out", ev], n)
+            with open(ev, encoding="utf-8") as f:
+                pair_sizes = [int(x) for x in json.load(f)["sizes"]]
             dt = self.run("dem-encounter", ["--config", a.config, "--snapshot", cur, "--event", ev,
                                             "--out", enc], n, stderr_path=demlog)
             dem_wall += dt
+            dem_cpu = self.last_cpu
             self.run("population-update", ["--config", a.config, "--snapshot", cur, "--event", ev,
                                            "--encounter", enc, "--out", nxt], n)
             s = read_snapshot(nxt)
             outcome = s["history"]["outcome"][-1]
             outcomes[outcome] += 1
-            self.say(f"event {n}: {outcome}, N_a = {len(s['sizes'])}, largest P = {int(s['sizes'].max())}, "
-                     f"gammadot*t = {s['attrs']['time'] * s['attrs']['shear_rate']:.6g}, DEM {dt:.2f} s")
+            self.add_event({"event": n, "sizes": pair_sizes, "outcome": outcome, "dem_wall_s": round(dt, 3),
+                            "dem_cpu_s": round(dem_cpu, 3), "wall_s": round(time.monotonic() - t_ev, 3)})
+            self.say(f"event {n}: pair {pair_sizes[0]}+{pair_sizes[1]}, {outcome}, N_a = {len(s['sizes'])}, largest P = {int(s['sizes'].max())}, "
+                     f"gammadot*t = {s['attrs']['time'] * s['attrs']['shear_rate']:.6g}, DEM {dt:.2f} s (CPU {dem_cpu:.2f} s)")
             if not keep:
                 for p in (ev, enc, demlog):
                     os.remove(p)
@@ -275,17 +315,30 @@ class Segment:
             "wall_s_this_attempt": wall, "dem_wall_s_this_attempt": dem_wall,
             "started": attempts[0]["started"], "started_this_attempt": started, "finished": now_iso(),
             "seed": int(final["attrs"]["seed"]), "population": final["attrs"]["population"],
+            # what the segment ran from and what it wrote: a committed run is verified by these
+            # (workflow/scripts/chain_state.py, docs/workflow.md "Committed runs")
+            "inputs": {"config_sha256": self.ident["config_sha256"],
+                       "start_snapshot_sha256": self.ident["start_snapshot_sha256"]},
+            "snapshot_sha256": sha256(cur),
+            # every event's pair sizes P_i, P_j, outcome and cost (s): the wall time per event class
+            # (dem_cpu_s: user + system CPU time of dem-encounter; null for an event run before
+            # this column existed)
+            "event_costs": [[e["event"], e["sizes"][0], e["sizes"][1], e["outcome"], e["dem_wall_s"],
+                             e.get("dem_cpu_s"), e["wall_s"]] for e in sorted(self.events, key=lambda e: e["event"])],
+            "event_costs_columns": ["event", "size_i", "size_j", "outcome", "dem_wall_s", "dem_cpu_s", "wall_s"],
         }
         if Counter(rows) != outcomes + Counter(r for t in attempts[:-1] for r in
                                                 rows[t["events"][0] - a.start:t["events"][1] - a.start]):
             raise WorkflowScriptError("the outcomes of this attempt differ from the final history's")
-        write_json(a.progress, record)
         if cur == a.snapshot:  # empty segment cannot happen (start < end), but stay safe
             raise WorkflowScriptError("empty segment")
         # Copy (temp + rename) rather than move: if this process dies before the work
         # folder is cleaned, a restart still finds the segment's last snapshot in work/.
+        # The record is written last: it marks the segment as finished (a snapshot without
+        # its record is not, and its segment runs again).
         with atomic_path(a.out) as tmp:
             shutil.copyfile(cur, tmp)
+        write_json(a.progress, record)
         if keep:
             if os.path.isdir(a.keep_dir):
                 shutil.rmtree(a.keep_dir)
