@@ -15,12 +15,17 @@ namespace {
 using VecX = Eigen::VectorXd;
 using MatX = Eigen::MatrixXd;
 
-// Factorization of the symmetric stage matrix: Cholesky when positive definite (half
-// the cost of LU), partial-pivoting LU otherwise.
+// Factorization of the symmetric stage matrix, in place in the caller's buffer:
+// Cholesky when positive definite (half the cost of LU; it reads and overwrites the
+// lower triangle only), partial-pivoting LU of the refilled full matrix otherwise.
 class StageSolver {
  public:
-  explicit StageSolver(const MatX& A) : llt_(A) {
+  // fill(A, full): writes the stage matrix into A, its lower triangle (full = false) or
+  // all of it (full = true, for the LU fallback).
+  template <class Fill>
+  StageSolver(MatX& A, const Fill& fill) : llt_((fill(A, false), A)) {
     if (llt_.info() != Eigen::Success) {
+      fill(A, true);
       lu_.compute(A);
       use_lu_ = true;
     }
@@ -28,7 +33,7 @@ class StageSolver {
   VecX solve(const VecX& b) const { return use_lu_ ? VecX(lu_.solve(b)) : VecX(llt_.solve(b)); }
 
  private:
-  Eigen::LLT<MatX> llt_;
+  Eigen::LLT<Eigen::Ref<MatX>> llt_;
   Eigen::PartialPivLU<MatX> lu_;
   bool use_lu_ = false;
 };
@@ -125,11 +130,21 @@ double RosenbrockW::step(double h) {
   // gradient up to O(|xi|/2a)). A is then symmetric, and positive definite unless an
   // attractive vdW pair is stiffer than its resistance over gamma h: Cholesky, with LU
   // as the fallback. A W-method keeps its order for any such approximation.
-  MatX A = R_;
+  // Built in the buffer A_ (allocated once per N): R_ + (-gamma h) J_c, then sym() as
+  // 0.5 (A_ij + A_ji) in the lower triangle (and mirrored for LU), the same operations
+  // in the same order as forming 0.5 (A + A^T) in a new matrix (bit-identical).
   const double gh = tab_.gamma * h;
-  jac_.add_to(A, -gh);
-  A = (0.5 * (A + A.transpose())).eval();
-  const StageSolver stage(A);
+  auto fill = [&](MatX& A, bool full) {
+    A = R_;
+    jac_.add_to(A, -gh);
+    const Eigen::Index n = A.rows();
+    for (Eigen::Index j = 0; j < n; ++j)
+      for (Eigen::Index i = j + 1; i < n; ++i) {
+        A(i, j) = 0.5 * (A(i, j) + A(j, i));
+        if (full) A(j, i) = A(i, j);
+      }
+  };
+  const StageSolver stage(A_, fill);
   const int ns = tab_.stages;
   std::vector<VecX> v(static_cast<size_t>(ns));
   v[0] = stage.solve(b0_);

@@ -71,6 +71,7 @@ class RosenbrockW final : public FlexibleIntegrator {
   bool hydro_current_ = false;
   bool after_reject_ = false;
   Eigen::MatrixXd R_;
+  Eigen::MatrixXd A_;  // stage matrix buffer, factorized in place (reused across steps)
   Eigen::VectorXd rfe_, b0_, f_;
   contact::Jacobian jac_;
   double h_eq_ = 0;  // zero-load equilibrium gap of a contact (units of a)

@@ -117,7 +117,7 @@ void StokesianSystem::invalidate_far_field() {
   far_valid_ = false;
   if (n_ > 0) {
     build_far_field();
-    assemble_R_FU();
+    invalidate_R_FU();
   }
 }
 
@@ -159,7 +159,7 @@ void StokesianSystem::set_positions(const std::vector<Eigen::Vector3d>& x) {
     if (act == FarFieldAction::Rotate) rotate_far_field(Q);
   }
   build_lubrication();
-  assemble_R_FU();
+  invalidate_R_FU();
 }
 
 // Two groups: the far field of g0 (reference frame, turned by G0Q_) and the exact
@@ -275,7 +275,7 @@ void StokesianSystem::set_positions_grouped(const std::vector<Eigen::Vector3d>& 
   far_valid_ = false;  // the single-configuration far field is not in use
   rfe_valid_ = false;
   build_lubrication();
-  assemble_R_FU();
+  invalidate_R_FU();
 }
 
 Eigen::VectorXd StokesianSystem::grouped_rfe(const Vec5& e_lab) const {
@@ -336,7 +336,14 @@ void StokesianSystem::build_lubrication() {
     }
 }
 
-void StokesianSystem::assemble_R_FU() {
+void StokesianSystem::invalidate_R_FU() {
+  rfu_valid_ = false;
+  llt_valid_ = false;
+}
+
+// R_FU = R_FU^inf + the near-field blocks. The factor below adds the same terms in the
+// same order to the lower triangle, so both see bit-identical lower triangles.
+void StokesianSystem::assemble_R_FU() const {
   R_FU_ = Rinf_uu_;
   for (const LubPair& lp : lub_) {
     R_FU_.block<6, 6>(6 * lp.a, 6 * lp.a) += lp.aa.topLeftCorner<6, 6>();
@@ -344,16 +351,28 @@ void StokesianSystem::assemble_R_FU() {
     R_FU_.block<6, 6>(6 * lp.a, 6 * lp.b) += lp.ab.topLeftCorner<6, 6>();
     R_FU_.block<6, 6>(6 * lp.b, 6 * lp.a) += lp.ab.topLeftCorner<6, 6>().transpose();
   }
-  llt_valid_ = false;
+  rfu_valid_ = true;
 }
 
-const Eigen::LLT<Eigen::MatrixXd>& StokesianSystem::factor() const {
-  if (!llt_valid_) {
-    R_llt_.compute(R_FU_);
-    if (R_llt_.info() != Eigen::Success) fail(ErrorKind::Numerical, "hydro: R_FU is not positive definite");
+// Cholesky of R_FU in place in R_fac_ (no copy of the matrix: Eigen's LLT reads and
+// writes the lower triangle only). Pairs have a < b, so their (b, a) block is the lower
+// one; the diagonal blocks are added whole (their upper part is scratch).
+const StokesianSystem::Factor& StokesianSystem::factor() const {
+  if (!llt_valid_ || !R_llt_.llt) {
+    const Eigen::Index n = Rinf_uu_.rows();
+    if (R_fac_.rows() != n) R_fac_.setZero(n, n);  // allocated once per N (the scratch initialized)
+    R_fac_.triangularView<Eigen::Lower>() = Rinf_uu_;
+    for (const LubPair& lp : lub_) {
+      R_fac_.block<6, 6>(6 * lp.a, 6 * lp.a) += lp.aa.topLeftCorner<6, 6>();
+      R_fac_.block<6, 6>(6 * lp.b, 6 * lp.b) += lp.bb.topLeftCorner<6, 6>();
+      R_fac_.block<6, 6>(6 * lp.b, 6 * lp.a) += lp.ab.topLeftCorner<6, 6>().transpose();
+    }
+    R_llt_.llt.reset();
+    R_llt_.llt.emplace(R_fac_);
+    if (R_llt_.llt->info() != Eigen::Success) fail(ErrorKind::Numerical, "hydro: R_FU is not positive definite");
     llt_valid_ = true;
   }
-  return R_llt_;
+  return *R_llt_.llt;
 }
 
 Eigen::Matrix3d StokesianSystem::shear_gradient(double gammadot) {
@@ -473,7 +492,7 @@ Eigen::VectorXd StokesianSystem::solve_resistance(const Eigen::VectorXd& b) cons
 Eigen::VectorXd StokesianSystem::solve_shifted(const Eigen::MatrixXd& J, double dt, const Eigen::VectorXd& b) const {
   SHEARAGG_CHECK(J.rows() == 6 * n_ && J.cols() == 6 * n_ && b.size() == 6 * n_, "shifted system size");
   if (!(dt > 0)) fail(ErrorKind::Numerical, "hydro: solve_shifted needs dt > 0");
-  const Eigen::MatrixXd A = R_FU_ / dt - J;
+  const Eigen::MatrixXd A = R_FU() / dt - J;
   Eigen::LLT<Eigen::MatrixXd> llt(A);
   if (llt.info() == Eigen::Success) return llt.solve(b);
   return A.partialPivLu().solve(b);
@@ -531,9 +550,10 @@ RigidMotion StokesianSystem::solve_rigid(const std::vector<std::vector<int>>& gr
     Sig.block<3, 3>(6 * k + 3, 6 * g + 3).setIdentity();
     w.segment<3>(6 * k) = -E * r;
   }
-  const Eigen::MatrixXd RS = R_FU_ * Sig;
+  const Eigen::MatrixXd& R = R_FU();
+  const Eigen::MatrixXd RS = R * Sig;
   const Eigen::MatrixXd A = Sig.transpose() * RS;
-  const Eigen::VectorXd rhs = Sig.transpose() * (F_T + R_FE_E(Gv) - R_FU_ * w);
+  const Eigen::VectorXd rhs = Sig.transpose() * (F_T + R_FE_E(Gv) - R * w);
   Eigen::LLT<Eigen::MatrixXd> llt(A);
   if (llt.info() != Eigen::Success) fail(ErrorKind::Numerical, "hydro: rigid-body resistance not positive definite");
   const Eigen::VectorXd dV = llt.solve(rhs);

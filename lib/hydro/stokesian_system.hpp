@@ -17,6 +17,7 @@
 #pragma once
 #include <Eigen/Dense>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "hydro/params.hpp"
@@ -84,10 +85,16 @@ class StokesianSystem {
   int size() const { return n_; }
   const std::vector<Eigen::Vector3d>& positions() const { return x_; }
 
-  // Dense 6N x 6N R_FU (symmetric positive definite). Its Cholesky factor is computed
-  // at the first solve that needs it (a caller that only uses the matrix, like the
-  // implicit DEM at the start of a step, does not pay for it).
-  const Eigen::MatrixXd& R_FU() const { return R_FU_; }
+  // Dense 6N x 6N R_FU (symmetric positive definite). The matrix and its Cholesky
+  // factor are each made at the first call that needs them: a caller that only uses the
+  // matrix (the implicit DEM at the start of a step) does not pay for the factor, and one
+  // that only solves (the DEM at a stage point, the explicit integrators) does not pay
+  // for the matrix: the factor is assembled straight into its own storage, lower
+  // triangle only (docs/hydro.md "Cost per step").
+  const Eigen::MatrixXd& R_FU() const {
+    if (!rfu_valid_) assemble_R_FU();
+    return R_FU_;
+  }
   // The 6N vector R_FE : E_inf for shear rate gammadot.
   Eigen::VectorXd R_FE_E(double gammadot) const;
   // Undisturbed flow at every particle: [u_inf(x_a), omega_inf] (6N).
@@ -140,7 +147,8 @@ class StokesianSystem {
   void rotate_far_field(const Eigen::Matrix3d& Q);
   void build_far_field();
   void build_lubrication();
-  void assemble_R_FU();
+  void invalidate_R_FU();                                 // the configuration changed: matrix and factor are stale
+  void assemble_R_FU() const;                             // R_FU_ = R_FU^inf + near field (full matrix)
   Eigen::VectorXd e_inf(const Eigen::Matrix3d& G) const;  // 5N vector of E_inf in the basis
   // Solves the far-field grand mobility: returns M^{-1} [eps(5N); du(6N)] in the same
   // ordering (stresslet part first).
@@ -175,9 +183,25 @@ class StokesianSystem {
   Eigen::Matrix<double, 5, 5> D5_ = Eigen::Matrix<double, 5, 5>::Identity();  // Q on stresslet 5-vectors
   bool rotated_ = false;
   std::vector<LubPair> lub_;
-  const Eigen::LLT<Eigen::MatrixXd>& factor() const;  // Cholesky of R_FU_, computed on demand
-  Eigen::MatrixXd R_FU_;
-  mutable Eigen::LLT<Eigen::MatrixXd> R_llt_;
+  using Factor = Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>>;
+  const Factor& factor() const;  // Cholesky of R_FU, computed on demand
+  mutable Eigen::MatrixXd R_FU_;
+  mutable bool rfu_valid_ = false;
+  // Storage of the Cholesky factor (lower triangle; the strict upper one is scratch) and
+  // the in-place factorization that refers to it.
+  mutable Eigen::MatrixXd R_fac_;
+  // The factorization refers to R_fac_ of its own system: a copied or moved system starts
+  // without one (an Eigen::Ref would otherwise point into, or assign into, the source).
+  struct FactorSlot {
+    std::optional<Factor> llt;
+    FactorSlot() = default;
+    FactorSlot(const FactorSlot&) {}
+    FactorSlot& operator=(const FactorSlot&) {
+      llt.reset();
+      return *this;
+    }
+  };
+  mutable FactorSlot R_llt_;
   mutable bool llt_valid_ = false;
   // Far-field part of R_FE : E_inf for the strain rate rfe_e_ (valid until the far field
   // is rebuilt: it depends on nothing else).
