@@ -10,6 +10,7 @@
 // zero between lubrication_full_gap and lubrication_range (HydroParams).
 #include "hydro/stokesian_system.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -301,6 +302,31 @@ Eigen::VectorXd StokesianSystem::grouped_rfe(const Vec5& e_lab) const {
   return out;
 }
 
+// R = L^-T L^-1 for the lower-triangular Cholesky factor L (n x n), using that W = L^-1
+// is lower triangular (n^3/3 + n^3/3 flops instead of n^3 + n^3 for a triangular solve
+// against the full identity and a rank-n update with the full W). Panels of `panel`
+// columns: W(c:, c:c+w) = L(c:, c:)^-1 I(c:, c:c+w); then row panels of W, whose rows
+// r..r+w-1 vanish right of column r+w, give R(0:r+w, 0:r+w) += W(r:r+w, 0:r+w)^T W(...).
+// A configuration of at most `panel` columns is the single-panel case, the same
+// operations as the full solve and update (same rounding).
+void StokesianSystem::inverse_gram(const Eigen::Ref<const Eigen::MatrixXd>& L, Eigen::MatrixXd& W, Eigen::MatrixXd& R) {
+  constexpr Eigen::Index panel = 96;
+  const Eigen::Index n = L.rows();
+  W.setZero(n, n);
+  for (Eigen::Index c = 0; c < n; c += panel) {
+    const Eigen::Index w = std::min(panel, n - c);
+    auto Wp = W.block(c, c, n - c, w);
+    Wp.topRows(w).setIdentity();
+    L.bottomRightCorner(n - c, n - c).triangularView<Eigen::Lower>().solveInPlace(Wp);
+  }
+  R.setZero(n, n);
+  for (Eigen::Index r = 0; r < n; r += panel) {
+    const Eigen::Index w = std::min(panel, n - r);
+    R.topLeftCorner(r + w, r + w).selfadjointView<Eigen::Lower>().rankUpdate(W.block(r, 0, w, r + w).transpose());
+  }
+  R.triangularView<Eigen::StrictlyUpper>() = R.transpose();
+}
+
 void StokesianSystem::build_far_field() {
   const int N = n_;
   const double a = p_.radius, mu = p_.viscosity;
@@ -309,11 +335,7 @@ void StokesianSystem::build_far_field() {
   if (llt.info() != Eigen::Success)
     fail(ErrorKind::Numerical, "hydro: far-field grand mobility is not positive definite (overlapping particles?)");
   const int n6 = 6 * N;
-  Eigen::MatrixXd W = Eigen::MatrixXd::Identity(n6, n6);
-  Mfac_.bottomRightCorner(n6, n6).triangularView<Eigen::Lower>().solveInPlace(W);
-  Rinf_uu_.setZero(n6, n6);
-  Rinf_uu_.selfadjointView<Eigen::Lower>().rankUpdate(W.transpose());
-  Rinf_uu_.triangularView<Eigen::StrictlyUpper>() = Rinf_uu_.transpose();
+  inverse_gram(Mfac_.bottomRightCorner(n6, n6), W_, Rinf_uu_);
   Rinf_ref_ = Rinf_uu_;
   Q_.setIdentity();
   D5_.setIdentity();

@@ -146,6 +146,8 @@ class StokesianSystem {
                               bool valid, const Eigen::Matrix3d& Q_in_use, Eigen::Matrix3d* Q);
   void rotate_far_field(const Eigen::Matrix3d& Q);
   void build_far_field();
+  // R = L^-T L^-1 (full symmetric) for a lower-triangular L; W: scratch for L^-1.
+  static void inverse_gram(const Eigen::Ref<const Eigen::MatrixXd>& L, Eigen::MatrixXd& W, Eigen::MatrixXd& R);
   void build_lubrication();
   void invalidate_R_FU();                                 // the configuration changed: matrix and factor are stale
   void assemble_R_FU() const;                             // R_FU_ = R_FU^inf + near field (full matrix)
@@ -177,6 +179,7 @@ class StokesianSystem {
   std::vector<Eigen::Vector3d> x_, x_ref_;
   bool far_valid_ = false;
   Eigen::MatrixXd Mfac_;      // Cholesky factor (lower) of the permuted grand mobility [S; FT] at x_ref_
+  Eigen::MatrixXd W_;         // scratch of build_far_field (L_s^-1), kept to avoid reallocation
   Eigen::MatrixXd Rinf_ref_;  // 6N x 6N far-field resistance (Schur complement inverse) at x_ref_
   Eigen::MatrixXd Rinf_uu_;   // the same turned to the current configuration: Q Rinf_ref Q^T
   Eigen::Matrix3d Q_ = Eigen::Matrix3d::Identity();                           // x_ref_ frame -> current frame
