@@ -10,6 +10,7 @@
 // zero between lubrication_full_gap and lubrication_range (HydroParams).
 #include "hydro/stokesian_system.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -125,7 +126,7 @@ void StokesianSystem::invalidate_far_field() {
   far_valid_ = false;
   if (n_ > 0) {
     build_far_field();
-    assemble_R_FU();
+    invalidate_R_FU();
   }
 }
 
@@ -167,7 +168,7 @@ void StokesianSystem::set_positions(const std::vector<Eigen::Vector3d>& x, FarFi
     if (act == FarFieldAction::Rotate) rotate_far_field(Q);
   }
   build_lubrication();
-  assemble_R_FU();
+  invalidate_R_FU();
 }
 
 // Two groups: the far field of g0 (reference frame, turned by G0Q_) and the exact
@@ -283,7 +284,7 @@ void StokesianSystem::set_positions_grouped(const std::vector<Eigen::Vector3d>& 
   far_valid_ = false;  // the single-configuration far field is not in use
   rfe_valid_ = false;
   build_lubrication();
-  assemble_R_FU();
+  invalidate_R_FU();
 }
 
 Eigen::VectorXd StokesianSystem::grouped_rfe(const Vec5& e_lab) const {
@@ -309,6 +310,31 @@ Eigen::VectorXd StokesianSystem::grouped_rfe(const Vec5& e_lab) const {
   return out;
 }
 
+// R = L^-T L^-1 for the lower-triangular Cholesky factor L (n x n), using that W = L^-1
+// is lower triangular (n^3/3 + n^3/3 flops instead of n^3 + n^3 for a triangular solve
+// against the full identity and a rank-n update with the full W). Panels of `panel`
+// columns: W(c:, c:c+w) = L(c:, c:)^-1 I(c:, c:c+w); then row panels of W, whose rows
+// r..r+w-1 vanish right of column r+w, give R(0:r+w, 0:r+w) += W(r:r+w, 0:r+w)^T W(...).
+// A configuration of at most `panel` columns is the single-panel case, the same
+// operations as the full solve and update (same rounding).
+void StokesianSystem::inverse_gram(const Eigen::Ref<const Eigen::MatrixXd>& L, Eigen::MatrixXd& W, Eigen::MatrixXd& R) {
+  constexpr Eigen::Index panel = 96;
+  const Eigen::Index n = L.rows();
+  W.setZero(n, n);
+  for (Eigen::Index c = 0; c < n; c += panel) {
+    const Eigen::Index w = std::min(panel, n - c);
+    auto Wp = W.block(c, c, n - c, w);
+    Wp.topRows(w).setIdentity();
+    L.bottomRightCorner(n - c, n - c).triangularView<Eigen::Lower>().solveInPlace(Wp);
+  }
+  R.setZero(n, n);
+  for (Eigen::Index r = 0; r < n; r += panel) {
+    const Eigen::Index w = std::min(panel, n - r);
+    R.topLeftCorner(r + w, r + w).selfadjointView<Eigen::Lower>().rankUpdate(W.block(r, 0, w, r + w).transpose());
+  }
+  R.triangularView<Eigen::StrictlyUpper>() = R.transpose();
+}
+
 void StokesianSystem::build_far_field() {
   const int N = n_;
   const double a = p_.radius, mu = p_.viscosity;
@@ -317,11 +343,7 @@ void StokesianSystem::build_far_field() {
   if (llt.info() != Eigen::Success)
     fail(ErrorKind::Numerical, "hydro: far-field grand mobility is not positive definite (overlapping particles?)");
   const int n6 = 6 * N;
-  Eigen::MatrixXd W = Eigen::MatrixXd::Identity(n6, n6);
-  Mfac_.bottomRightCorner(n6, n6).triangularView<Eigen::Lower>().solveInPlace(W);
-  Rinf_uu_.setZero(n6, n6);
-  Rinf_uu_.selfadjointView<Eigen::Lower>().rankUpdate(W.transpose());
-  Rinf_uu_.triangularView<Eigen::StrictlyUpper>() = Rinf_uu_.transpose();
+  inverse_gram(Mfac_.bottomRightCorner(n6, n6), W_, Rinf_uu_);
   Rinf_ref_ = Rinf_uu_;
   Q_.setIdentity();
   D5_.setIdentity();
@@ -344,7 +366,14 @@ void StokesianSystem::build_lubrication() {
     }
 }
 
-void StokesianSystem::assemble_R_FU() {
+void StokesianSystem::invalidate_R_FU() {
+  rfu_valid_ = false;
+  llt_valid_ = false;
+}
+
+// R_FU = R_FU^inf + the near-field blocks. The factor below adds the same terms in the
+// same order to the lower triangle, so both see bit-identical lower triangles.
+void StokesianSystem::assemble_R_FU() const {
   R_FU_ = Rinf_uu_;
   for (const LubPair& lp : lub_) {
     R_FU_.block<6, 6>(6 * lp.a, 6 * lp.a) += lp.aa.topLeftCorner<6, 6>();
@@ -352,16 +381,28 @@ void StokesianSystem::assemble_R_FU() {
     R_FU_.block<6, 6>(6 * lp.a, 6 * lp.b) += lp.ab.topLeftCorner<6, 6>();
     R_FU_.block<6, 6>(6 * lp.b, 6 * lp.a) += lp.ab.topLeftCorner<6, 6>().transpose();
   }
-  llt_valid_ = false;
+  rfu_valid_ = true;
 }
 
-const Eigen::LLT<Eigen::MatrixXd>& StokesianSystem::factor() const {
-  if (!llt_valid_) {
-    R_llt_.compute(R_FU_);
-    if (R_llt_.info() != Eigen::Success) fail(ErrorKind::Numerical, "hydro: R_FU is not positive definite");
+// Cholesky of R_FU in place in R_fac_ (no copy of the matrix: Eigen's LLT reads and
+// writes the lower triangle only). Pairs have a < b, so their (b, a) block is the lower
+// one; the diagonal blocks are added whole (their upper part is scratch).
+const StokesianSystem::Factor& StokesianSystem::factor() const {
+  if (!llt_valid_ || !R_llt_.llt) {
+    const Eigen::Index n = Rinf_uu_.rows();
+    if (R_fac_.rows() != n) R_fac_.setZero(n, n);  // allocated once per N (the scratch initialized)
+    R_fac_.triangularView<Eigen::Lower>() = Rinf_uu_;
+    for (const LubPair& lp : lub_) {
+      R_fac_.block<6, 6>(6 * lp.a, 6 * lp.a) += lp.aa.topLeftCorner<6, 6>();
+      R_fac_.block<6, 6>(6 * lp.b, 6 * lp.b) += lp.bb.topLeftCorner<6, 6>();
+      R_fac_.block<6, 6>(6 * lp.b, 6 * lp.a) += lp.ab.topLeftCorner<6, 6>().transpose();
+    }
+    R_llt_.llt.reset();
+    R_llt_.llt.emplace(R_fac_);
+    if (R_llt_.llt->info() != Eigen::Success) fail(ErrorKind::Numerical, "hydro: R_FU is not positive definite");
     llt_valid_ = true;
   }
-  return R_llt_;
+  return *R_llt_.llt;
 }
 
 Eigen::Matrix3d StokesianSystem::shear_gradient(double gammadot) {
@@ -481,7 +522,7 @@ Eigen::VectorXd StokesianSystem::solve_resistance(const Eigen::VectorXd& b) cons
 Eigen::VectorXd StokesianSystem::solve_shifted(const Eigen::MatrixXd& J, double dt, const Eigen::VectorXd& b) const {
   SHEARAGG_CHECK(J.rows() == 6 * n_ && J.cols() == 6 * n_ && b.size() == 6 * n_, "shifted system size");
   if (!(dt > 0)) fail(ErrorKind::Numerical, "hydro: solve_shifted needs dt > 0");
-  const Eigen::MatrixXd A = R_FU_ / dt - J;
+  const Eigen::MatrixXd A = R_FU() / dt - J;
   Eigen::LLT<Eigen::MatrixXd> llt(A);
   if (llt.info() == Eigen::Success) return llt.solve(b);
   return A.partialPivLu().solve(b);
@@ -539,9 +580,10 @@ RigidMotion StokesianSystem::solve_rigid(const std::vector<std::vector<int>>& gr
     Sig.block<3, 3>(6 * k + 3, 6 * g + 3).setIdentity();
     w.segment<3>(6 * k) = -E * r;
   }
-  const Eigen::MatrixXd RS = R_FU_ * Sig;
+  const Eigen::MatrixXd& R = R_FU();
+  const Eigen::MatrixXd RS = R * Sig;
   const Eigen::MatrixXd A = Sig.transpose() * RS;
-  const Eigen::VectorXd rhs = Sig.transpose() * (F_T + R_FE_E(Gv) - R_FU_ * w);
+  const Eigen::VectorXd rhs = Sig.transpose() * (F_T + R_FE_E(Gv) - R * w);
   Eigen::LLT<Eigen::MatrixXd> llt(A);
   if (llt.info() != Eigen::Success) fail(ErrorKind::Numerical, "hydro: rigid-body resistance not positive definite");
   const Eigen::VectorXd dV = llt.solve(rhs);
