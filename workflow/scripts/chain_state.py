@@ -24,22 +24,16 @@ are not touched, so a local run that never left its folder sees no change.
     chain_state.py show RUN_DIR     per chain: finished up to which event, and what is not verified
 """
 import glob
-import hashlib
 import json
 import os
 import re
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from wfutil import sha256  # noqa: E402
+
 RECORD_FORMAT = "shearagg-segment-record"
 MIN_RECORD_VERSION = 3  # the first with the sha256 of the segment's inputs and output
-
-
-def sha256(path):
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for chunk in iter(lambda: f.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
 
 
 def _tag(n):

@@ -24,7 +24,6 @@ last finished event).
 """
 import argparse
 import glob
-import hashlib
 import json
 import os
 import re
@@ -37,7 +36,7 @@ import time
 from collections import Counter
 from datetime import datetime, timezone
 
-from wfutil import WorkflowScriptError, atomic_path, read_snapshot, write_json
+from wfutil import WorkflowScriptError, atomic_path, read_snapshot, sha256, write_json
 
 PROG = "run_segment"
 RECORD_FORMAT, RECORD_VERSION = "shearagg-segment-record", 3  # 2: with "attempts"; 3: with the sha256 of its files
@@ -364,14 +363,6 @@ class Segment:
                 f"particle count {int(s['sizes'].sum())} != N0 * 2^doublings = {expected}")
         if int(s["history"]["event_index"][-1]) != a.end - 1:
             raise WorkflowScriptError("the last history row is not event end - 1")
-
-
-def sha256(path):
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for chunk in iter(lambda: f.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
 
 
 def main():

@@ -1,6 +1,7 @@
 """Small helpers shared by the workflow scripts: atomic writes, snapshot reading, errors."""
 import contextlib
 import glob
+import hashlib
 import json
 import os
 import re
@@ -73,6 +74,15 @@ def atomic_path(path):
         with contextlib.suppress(FileNotFoundError):
             os.remove(tmp)
         raise
+
+
+def sha256(path):
+    """Hex sha256 of a file's bytes (progress records, chain_state.py)."""
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
 
 
 def write_text(path, text):
