@@ -154,19 +154,25 @@ class Segment:
     def attempts_path(self):
         return os.path.join(self.a.work, "attempts.json")
 
+    def _read_work_list(self, path, what):
+        """A JSON list kept in the work folder; [] when absent, and [] with a word when
+        unreadable (`what` is lost, nothing else)."""
+        try:
+            with open(path, encoding="utf-8") as f:
+                items = json.load(f)
+            if not isinstance(items, list):
+                raise ValueError("not a list")
+            return items
+        except FileNotFoundError:
+            return []
+        except (OSError, ValueError) as e:
+            self.say(f"ignoring {path}: {e} ({what} are lost)")
+            return []
+
     def load_attempts(self):
         """The earlier attempts at this segment (kept in its work folder); one that is still
         'running' ended without a word (kill -9, power cut): it was killed."""
-        try:
-            with open(self.attempts_path(), encoding="utf-8") as f:
-                att = json.load(f)
-            if not isinstance(att, list):
-                raise ValueError("not a list")
-        except FileNotFoundError:
-            att = []
-        except (OSError, ValueError) as e:
-            self.say(f"ignoring {self.attempts_path()}: {e} (the earlier attempts' times are lost)")
-            att = []
+        att = self._read_work_list(self.attempts_path(), "the earlier attempts' times")
         for t in att:
             if t.get("status") == "running":
                 t["status"] = "killed"
@@ -179,16 +185,7 @@ class Segment:
     def load_events(self, upto):
         """Per-event costs of the earlier attempts (work/events.json), kept for the events
         before `upto` (those the resumed attempt does not run again)."""
-        try:
-            with open(self.events_path(), encoding="utf-8") as f:
-                ev = json.load(f)
-            if not isinstance(ev, list):
-                raise ValueError("not a list")
-        except FileNotFoundError:
-            ev = []
-        except (OSError, ValueError) as e:
-            self.say(f"ignoring {self.events_path()}: {e} (the earlier events' costs are lost)")
-            ev = []
+        ev = self._read_work_list(self.events_path(), "the earlier events' costs")
         self.events = [e for e in ev if isinstance(e, dict) and self.a.start <= e.get("event", -1) < upto]
 
     def add_event(self, entry):
