@@ -179,7 +179,9 @@ double RosenbrockW::step(double h) {
     // f(Y_i) = V(Y_i): the hydrodynamics is re-evaluated at the stage point (the
     // lubrication of a rotating contact must turn with the pair; a resistance frozen at
     // y_n would resist the rotation in the old normal direction).
-    st_.hs.set_positions(xs, tab_.smooth_far_field ? FarFieldUpdate::TurnNoRebuild : FarFieldUpdate::KeepOrTurn);
+    st_.hs.set_positions(xs, tab_.smooth_far_field       ? FarFieldUpdate::TurnNoRebuild
+                             : st_.s.stage_far_field_follow ? FarFieldUpdate::Follow
+                                                           : FarFieldUpdate::KeepOrTurn);
     VecX rhs = st_.hs.solve_free(fs, 1.0).U_Omega;
     for (int j = 0; j < i; ++j) rhs += tab_.c[i][j] * v[static_cast<size_t>(j)];
     v[static_cast<size_t>(i)] = stage.solve(R_ * rhs);

@@ -50,6 +50,11 @@ struct DemSettings {
   // restore the uniform tolerance.
   double yield_tol_factor = 10.0;
   double run_in_tol_factor = 10.0;
+  // Far field at the stage points of an implicit step (docs/dem.md "Smooth far-field
+  // reuse"): false, the reuse rule applied again at each stage point (KeepOrTurn, which
+  // can turn or rebuild between two stages); true, the rotation chosen at the step's start
+  // followed by the best-fit rotation to the stage point (FarFieldUpdate::Follow).
+  bool stage_far_field_follow = false;
   // DemIntegrator::Rigid: a body takes the shape of its quasi-static deformation
   // when that exceeds this somewhere (units of a; docs/dem.md "Rigid clusters").
   double rigid_reshape_tol = 0.005;

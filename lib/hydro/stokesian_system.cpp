@@ -20,6 +20,24 @@
 namespace shearagg::hydro {
 
 namespace {
+// dst = D src D^T for D = diag(Q, Q, ...) (3 x 3 blocks), src symmetric: every 3 x 3
+// block turned, Q B_ij Q^T. As two passes over block columns with a transpose between
+// them, (src D^T)^T D^T = D src D^T: each pass a product of n x 3 column panels with
+// Q^T, contiguous and vectorized, instead of 4 n^2 / 9 separate 3 x 3 products
+// (measured 8x faster at n = 312, docs/performance.md "Turning the far field").
+void turn_blocks(const Eigen::MatrixXd& src, const Eigen::Matrix3d& Q, Eigen::MatrixXd& dst) {
+  const Eigen::Index n = src.rows();
+  const Eigen::Matrix3d QT = Q.transpose();
+  dst.resize(n, n);
+  for (Eigen::Index j = 0; j < n; j += 3) dst.middleCols<3>(j).noalias() = src.middleCols<3>(j) * QT;
+  dst.transposeInPlace();
+  Eigen::Matrix<double, Eigen::Dynamic, 3> panel(n, 3);
+  for (Eigen::Index j = 0; j < n; j += 3) {
+    panel.noalias() = dst.middleCols<3>(j) * QT;
+    dst.middleCols<3>(j) = panel;
+  }
+}
+
 inline Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& r) {
   Eigen::Matrix3d m;
   m << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
@@ -84,15 +102,24 @@ Eigen::Matrix3d best_rotation(const std::vector<Eigen::Vector3d>& x0, const std:
 // - KeepOrTurn: keep the rotation in use while it is within refresh_fraction, else turn
 //   to the best fit while that is, else rebuild;
 // - Turn: always turn to the best fit, rebuild when it is not within refresh_fraction;
-// - TurnNoRebuild: always turn to the best fit, never rebuild a valid far field.
-// Within refresh_fraction in every pair vector either way, except TurnNoRebuild, which
-// an integrator uses only between two calls that may rebuild (the stages of one step).
+// - TurnNoRebuild: always turn to the best fit, never rebuild a valid far field;
+// - Follow: the anchor's rotation composed with the best fit from the anchor's positions
+//   to x, never rebuild a valid far field.
+// Within refresh_fraction in every pair vector either way, except TurnNoRebuild and
+// Follow, which an integrator uses only between two calls that may rebuild (the stages
+// of one step).
 StokesianSystem::FarFieldAction StokesianSystem::reuse_action(const std::vector<Eigen::Vector3d>& ref,
                                                               const std::vector<Eigen::Vector3d>& x, bool valid,
                                                               const Eigen::Matrix3d& Q_in_use, FarFieldUpdate update,
-                                                              Eigen::Matrix3d* Q) {
+                                                              const std::vector<Eigen::Vector3d>& anchor,
+                                                              const Eigen::Matrix3d& Q_anchor, Eigen::Matrix3d* Q) {
   *Q = Q_in_use;
   if (!valid || ref.size() != x.size() || p_.refresh_fraction <= 0) return FarFieldAction::Rebuild;
+  if (update == FarFieldUpdate::Follow && anchor.size() == x.size()) {
+    *Q = best_rotation(anchor, x) * Q_anchor;
+    stats_.last_max_change = max_pair_change(ref, x, *Q);
+    return *Q == Q_in_use ? FarFieldAction::Keep : FarFieldAction::Rotate;
+  }
   if (update == FarFieldUpdate::KeepOrTurn) {
     const double keep = max_pair_change(ref, x, Q_in_use);
     stats_.last_max_change = keep;
@@ -115,10 +142,7 @@ void StokesianSystem::rotate_far_field(const Eigen::Matrix3d& Q) {
     return;
   }
   for (int q = 0; q < 5; ++q) D5_.col(q) = to_basis(Q * from_basis(Vec5::Unit(q)) * Q.transpose());
-  const int nb = 2 * n_;  // 3 x 3 blocks: U and Omega of every particle
-  for (int i = 0; i < nb; ++i)
-    for (int j = 0; j < nb; ++j)
-      Rinf_uu_.block<3, 3>(3 * i, 3 * j).noalias() = Q * Rinf_ref_.block<3, 3>(3 * i, 3 * j) * Q.transpose();
+  turn_blocks(Rinf_ref_, Q, Rinf_uu_);  // 3 x 3 blocks: U and Omega of every particle
   ++stats_.far_field_rotations;
 }
 
@@ -157,7 +181,8 @@ void StokesianSystem::set_positions(const std::vector<Eigen::Vector3d>& x, FarFi
     return;
   }
   Eigen::Matrix3d Q;
-  const FarFieldAction act = reuse_action(x_ref_, x, far_valid_ && static_cast<int>(x.size()) == n_, Q_, update, &Q);
+  const FarFieldAction act = reuse_action(x_ref_, x, far_valid_ && static_cast<int>(x.size()) == n_, Q_, update,
+                                          x_anchor_, Q_anchor_, &Q);
   n_ = static_cast<int>(x.size());
   x_ = x;
   if (act == FarFieldAction::Rebuild) {
@@ -166,6 +191,10 @@ void StokesianSystem::set_positions(const std::vector<Eigen::Vector3d>& x, FarFi
   } else {
     ++stats_.far_field_reuses;
     if (act == FarFieldAction::Rotate) rotate_far_field(Q);
+  }
+  if (update != FarFieldUpdate::Follow) {
+    x_anchor_ = x;
+    Q_anchor_ = Q_;
   }
   build_lubrication();
   invalidate_R_FU();
@@ -184,7 +213,7 @@ void StokesianSystem::set_positions_grouped(const std::vector<Eigen::Vector3d>& 
   for (int l = 0; l < N1; ++l) x1[l] = x[g1_[l]];
   // The reuse rule for g0 alone.
   Eigen::Matrix3d Q;
-  const FarFieldAction act = reuse_action(x0_ref_, x0, g0_valid_, G0Q_, update, &Q);
+  const FarFieldAction act = reuse_action(x0_ref_, x0, g0_valid_, G0Q_, update, x0_anchor_, G0Q_anchor_, &Q);
   const bool rebuild = act == FarFieldAction::Rebuild;
   if (act == FarFieldAction::Rotate) {
     G0Q_ = Q;
@@ -192,28 +221,22 @@ void StokesianSystem::set_positions_grouped(const std::vector<Eigen::Vector3d>& 
   }
   if (rebuild) {
     const int n5 = 5 * N0, n6 = 6 * N0, n11 = 11 * N0;
-    Eigen::MatrixXd fac = grand_mobility(x0, a, mu, true);
-    auto g = [n5](int k, int l) { return l < 6 ? n5 + 6 * k + l : 5 * k + (l - 6); };
-    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(fac);
+    // The Cholesky factor of g0's grand mobility in the [S; FT] order of
+    // build_far_field, kept: M_00^-1 is applied by two triangular solves (solve_g0), and
+    // its FT block is L_s^-T L_s^-1 as in build_far_field (no explicit 11 N_0 inverse).
+    G0fac_ = grand_mobility(x0, a, mu, true);
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(G0fac_);
     if (llt.info() != Eigen::Success)
       fail(ErrorKind::Numerical, "hydro: far-field grand mobility is not positive definite (overlapping particles?)");
-    // The explicit inverse (per-particle layout): every call then needs one product
-    // M_00^-1 M_01 (a matrix product, several times faster than triangular solves).
-    Eigen::MatrixXd Ip = Eigen::MatrixXd::Identity(n11, n11);
-    fac.triangularView<Eigen::Lower>().solveInPlace(Ip);
-    fac.triangularView<Eigen::Lower>().transpose().solveInPlace(Ip);
-    G0inv_.resize(n11, n11);
-    std::vector<int> perm(static_cast<size_t>(n11));
+    G0perm_.resize(static_cast<size_t>(n11));
     for (int k = 0; k < N0; ++k)
-      for (int l = 0; l < 11; ++l) perm[11 * k + l] = g(k, l);
-    for (int j = 0; j < n11; ++j)
-      for (int i = 0; i < n11; ++i) G0inv_(i, j) = Ip(perm[i], perm[j]);
-    G0uu_.resize(n6, n6);
-    for (int i = 0; i < N0; ++i)
-      for (int j = 0; j < N0; ++j) G0uu_.block<6, 6>(6 * i, 6 * j) = G0inv_.block<6, 6>(11 * i, 11 * j);
+      for (int l = 0; l < 11; ++l) G0perm_[11 * k + l] = l < 6 ? n5 + 6 * k + l : 5 * k + (l - 6);
+    inverse_gram(G0fac_.bottomRightCorner(n6, n6), W_, G0uu_);
     // M_00^-1 [0; E_q] (the strain part of R_FE) for the five basis tensors.
-    G0e_.setZero(n11, 5);
-    for (int k = 0; k < N0; ++k) G0e_ += G0inv_.middleCols<5>(11 * k + 6);
+    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(n11, 5);
+    for (int k = 0; k < N0; ++k)
+      for (int q = 0; q < 5; ++q) E(11 * k + 6 + q, q) = 1.0;
+    G0e_ = solve_g0(E);
     x0_ref_ = x0;
     G0Q_.setIdentity();
     G0c_ref_ = centroid(x0);
@@ -224,67 +247,80 @@ void StokesianSystem::set_positions_grouped(const std::vector<Eigen::Vector3d>& 
     ++stats_.far_field_reuses;
   }
   G0c_ = centroid(x0);
+  if (update != FarFieldUpdate::Follow) {
+    x0_anchor_ = x0;
+    G0Q_anchor_ = G0Q_;
+  }
   const Eigen::Matrix3d QT = G0Q_.transpose();
   auto body = [&](const Eigen::Vector3d& p) { return Eigen::Vector3d(QT * (p - G0c_) + G0c_ref_); };
   std::vector<Eigen::Vector3d> y0(static_cast<size_t>(N0)), y1(static_cast<size_t>(N1));
   for (int k = 0; k < N0; ++k) y0[k] = body(x0[k]);
   for (int l = 0; l < N1; ++l) y1[l] = body(x1[l]);
-  // Exact coupling: M_01 (per-particle layout), M_11, Z = M_00^-1 M_01, S.
-  const Eigen::MatrixXd M01 = cross_mobility(y0, y1, a, mu);
-  Eigen::MatrixXd S = grand_mobility(y1, a, mu);
-  GZ_.noalias() = G0inv_ * M01;
-  S.noalias() -= M01.transpose() * GZ_;
-  GS_.compute(S);
-  if (GS_.info() != Eigen::Success)
-    fail(ErrorKind::Numerical, "hydro: Schur complement of the coupled far field is not positive definite");
-  // FT blocks of M^-1, turned to the lab frame: the kept block D0 M00^-1 D0^T is
-  // turned only when the rotation changes; the rank-11 N1 correction is formed from
-  // the turned rows of Z.
-  if (rebuild || !G0Q_.isApprox(G0uu_lab_Q_, 0.0)) {
-    G0uu_lab_.resize(G0uu_.rows(), G0uu_.cols());
-    if (G0Q_.isIdentity(0.0)) {
-      G0uu_lab_ = G0uu_;
+  // Exact coupling, at every call: Z = M_00^-1 M_01, S, and the far field of both groups
+  // in g0's reference frame (Rb_). (Kept within a fraction of the pair vectors between
+  // the groups it was measured 2-10x further from the yardstick on whole small
+  // encounters: docs/hydro.md "Two aggregates".)
+  {
+    const Eigen::MatrixXd M01 = cross_mobility(y0, y1, a, mu);  // per-particle layout
+    Eigen::MatrixXd S = grand_mobility(y1, a, mu);
+    GZ_ = solve_g0(M01);
+    S.noalias() -= M01.transpose() * GZ_;
+    GS_.compute(S);
+    if (GS_.info() != Eigen::Success)
+      fail(ErrorKind::Numerical, "hydro: Schur complement of the coupled far field is not positive definite");
+    // FT blocks of M^-1 in g0's reference frame: M00^-1 + Z S^-1 Z^T, -Z S^-1, S^-1.
+    const Eigen::MatrixXd Sinv = GS_.solve(Eigen::MatrixXd::Identity(11 * N1, 11 * N1));
+    Eigen::MatrixXd Zb(6 * N0, 11 * N1);  // FT rows of Z
+    for (int k = 0; k < 2 * N0; ++k) Zb.middleRows<3>(3 * k) = GZ_.middleRows<3>(11 * (k / 2) + 3 * (k % 2));
+    Eigen::MatrixXd Sb(11 * N1, 6 * N1);  // FT columns of S^-1
+    for (int m = 0; m < 2 * N1; ++m) Sb.middleCols<3>(3 * m) = Sinv.middleCols<3>(11 * (m / 2) + 3 * (m % 2));
+    const Eigen::MatrixXd T = Zb * Sinv;  // 6 N0 x 11 N1
+    Eigen::MatrixXd B11(6 * N1, 6 * N1);  // S^-1 FT, FT
+    for (int l = 0; l < 2 * N1; ++l) B11.middleRows<3>(3 * l) = Sb.middleRows<3>(11 * (l / 2) + 3 * (l % 2));
+    const Eigen::MatrixXd B01 = -(Zb * Sb);  // 6 N0 x 6 N1
+    bool contiguous = true;                  // g0 = 0 .. N0-1, g1 = N0 .. N-1 (the DEM's layout)
+    for (int k = 0; k < N0 && contiguous; ++k) contiguous = g0_[k] == k;
+    Rb_.resize(6 * n_, 6 * n_);
+    if (contiguous) {
+      Rb_.topLeftCorner(6 * N0, 6 * N0) = G0uu_;
+      Rb_.topLeftCorner(6 * N0, 6 * N0).noalias() += T * Zb.transpose();
+      Rb_.topRightCorner(6 * N0, 6 * N1) = B01;
+      Rb_.bottomLeftCorner(6 * N1, 6 * N0) = B01.transpose();
+      Rb_.bottomRightCorner(6 * N1, 6 * N1) = B11;
     } else {
-      for (int i = 0; i < 2 * N0; ++i)
-        for (int j = 0; j < 2 * N0; ++j)
-          G0uu_lab_.block<3, 3>(3 * i, 3 * j).noalias() = G0Q_ * G0uu_.block<3, 3>(3 * i, 3 * j) * QT;
+      const Eigen::MatrixXd B00 = G0uu_ + T * Zb.transpose();
+      for (int i = 0; i < N0; ++i)
+        for (int j = 0; j < N0; ++j) Rb_.block<6, 6>(6 * g0_[i], 6 * g0_[j]) = B00.block<6, 6>(6 * i, 6 * j);
+      for (int i = 0; i < N0; ++i)
+        for (int l = 0; l < N1; ++l) {
+          Rb_.block<6, 6>(6 * g0_[i], 6 * g1_[l]) = B01.block<6, 6>(6 * i, 6 * l);
+          Rb_.block<6, 6>(6 * g1_[l], 6 * g0_[i]) = B01.block<6, 6>(6 * i, 6 * l).transpose();
+        }
+      for (int l = 0; l < N1; ++l)
+        for (int m = 0; m < N1; ++m) Rb_.block<6, 6>(6 * g1_[l], 6 * g1_[m]) = B11.block<6, 6>(6 * l, 6 * m);
     }
-    G0uu_lab_Q_ = G0Q_;
   }
-  const Eigen::MatrixXd Sinv = GS_.solve(Eigen::MatrixXd::Identity(11 * N1, 11 * N1));
-  Eigen::MatrixXd Zl(6 * N0, 11 * N1);  // FT rows of Z, turned
-  for (int k = 0; k < 2 * N0; ++k) Zl.middleRows<3>(3 * k) = G0Q_ * GZ_.middleRows<3>(11 * (k / 2) + 3 * (k % 2));
-  Eigen::MatrixXd Sl(11 * N1, 6 * N1);  // FT columns of S^-1, turned (columns)
-  for (int m = 0; m < 2 * N1; ++m) Sl.middleCols<3>(3 * m) = Sinv.middleCols<3>(11 * (m / 2) + 3 * (m % 2)) * QT;
-  const Eigen::MatrixXd T = Zl * Sinv;  // 6 N0 x 11 N1
-  Eigen::MatrixXd B11(6 * N1, 6 * N1);  // D1 S^-1_FT,FT D1^T
-  for (int l = 0; l < 2 * N1; ++l) B11.middleRows<3>(3 * l) = G0Q_ * Sl.middleRows<3>(11 * (l / 2) + 3 * (l % 2));
-  const Eigen::MatrixXd B01 = -(Zl * Sl);  // 6 N0 x 6 N1
-  bool contiguous = true;                  // g0 = 0 .. N0-1, g1 = N0 .. N-1 (the DEM's layout)
-  for (int k = 0; k < N0 && contiguous; ++k) contiguous = g0_[k] == k;
-  Rinf_uu_.resize(6 * n_, 6 * n_);
-  if (contiguous) {
-    Rinf_uu_.topLeftCorner(6 * N0, 6 * N0) = G0uu_lab_;
-    Rinf_uu_.topLeftCorner(6 * N0, 6 * N0).noalias() += T * Zl.transpose();
-    Rinf_uu_.topRightCorner(6 * N0, 6 * N1) = B01;
-    Rinf_uu_.bottomLeftCorner(6 * N1, 6 * N0) = B01.transpose();
-    Rinf_uu_.bottomRightCorner(6 * N1, 6 * N1) = B11;
-  } else {
-    const Eigen::MatrixXd B00 = G0uu_lab_ + T * Zl.transpose();
-    for (int i = 0; i < N0; ++i)
-      for (int j = 0; j < N0; ++j) Rinf_uu_.block<6, 6>(6 * g0_[i], 6 * g0_[j]) = B00.block<6, 6>(6 * i, 6 * j);
-    for (int i = 0; i < N0; ++i)
-      for (int l = 0; l < N1; ++l) {
-        Rinf_uu_.block<6, 6>(6 * g0_[i], 6 * g1_[l]) = B01.block<6, 6>(6 * i, 6 * l);
-        Rinf_uu_.block<6, 6>(6 * g1_[l], 6 * g0_[i]) = B01.block<6, 6>(6 * i, 6 * l).transpose();
-      }
-    for (int l = 0; l < N1; ++l)
-      for (int m = 0; m < N1; ++m) Rinf_uu_.block<6, 6>(6 * g1_[l], 6 * g1_[m]) = B11.block<6, 6>(6 * l, 6 * m);
-  }
+  // Turned to the lab frame: R_FU^inf = D Rb D^T, D = diag(G0Q_) over every particle.
+  if (G0Q_.isIdentity(0.0))
+    Rinf_uu_ = Rb_;
+  else
+    turn_blocks(Rb_, G0Q_, Rinf_uu_);
   far_valid_ = false;  // the single-configuration far field is not in use
   rfe_valid_ = false;
   build_lubrication();
   invalidate_R_FU();
+}
+
+// M_00^-1 B for B in g0's per-particle layout (11 rows per particle), by the kept factor.
+Eigen::MatrixXd StokesianSystem::solve_g0(const Eigen::MatrixXd& B) const {
+  const Eigen::Index n = B.rows();
+  Eigen::MatrixXd P(n, B.cols());
+  for (Eigen::Index i = 0; i < n; ++i) P.row(G0perm_[static_cast<size_t>(i)]) = B.row(i);
+  G0fac_.triangularView<Eigen::Lower>().solveInPlace(P);
+  G0fac_.triangularView<Eigen::Lower>().transpose().solveInPlace(P);
+  Eigen::MatrixXd out(n, B.cols());
+  for (Eigen::Index i = 0; i < n; ++i) out.row(i) = P.row(G0perm_[static_cast<size_t>(i)]);
+  return out;
 }
 
 Eigen::VectorXd StokesianSystem::grouped_rfe(const Vec5& e_lab) const {

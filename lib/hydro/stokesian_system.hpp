@@ -75,7 +75,14 @@ class StokesianSystem {
   //                  that the error estimate takes for error; docs/dem.md "Smooth
   //                  far-field reuse"); the next call that may rebuild applies the
   //                  criterion again.
-  enum class FarFieldUpdate { KeepOrTurn, Turn, TurnNoRebuild };
+  //   Follow         the rotation chosen by the last call that was not Follow, composed
+  //                  with the best-fit rotation from that call's positions to these;
+  //                  never rebuilds. For the stage points of one step after a KeepOrTurn
+  //                  (or Turn) call at its start: the far field in use is then a smooth
+  //                  function of the positions within the step, equal to the start's at
+  //                  the start, and it jumps only between steps (docs/hydro.md "Reuse
+  //                  strategy").
+  enum class FarFieldUpdate { KeepOrTurn, Turn, TurnNoRebuild, Follow };
   void set_positions(const std::vector<Eigen::Vector3d>& x, FarFieldUpdate update = FarFieldUpdate::KeepOrTurn);
   // Forces a far-field rebuild at the next set_positions (or now if positions set).
   void invalidate_far_field();
@@ -153,8 +160,12 @@ class StokesianSystem {
   enum class FarFieldAction { Keep, Rotate, Rebuild };
   // Keep (the rotation in use), Rotate (to the best fit, *Q) or Rebuild, for the far
   // field of the reference positions `ref` (valid: built), by the policy `update`.
+  // Follow composes the best fit from `anchor` (the positions of the last call that was
+  // not Follow) with Q_anchor (the rotation chosen there).
   FarFieldAction reuse_action(const std::vector<Eigen::Vector3d>& ref, const std::vector<Eigen::Vector3d>& x,
-                              bool valid, const Eigen::Matrix3d& Q_in_use, FarFieldUpdate update, Eigen::Matrix3d* Q);
+                              bool valid, const Eigen::Matrix3d& Q_in_use, FarFieldUpdate update,
+                              const std::vector<Eigen::Vector3d>& anchor, const Eigen::Matrix3d& Q_anchor,
+                              Eigen::Matrix3d* Q);
   void rotate_far_field(const Eigen::Matrix3d& Q);
   void build_far_field();
   // R = L^-T L^-1 (full symmetric) for a lower-triangular L; W: scratch for L^-1.
@@ -174,10 +185,15 @@ class StokesianSystem {
   Eigen::VectorXd grouped_rfe(const Vec5& e_lab) const;
   std::vector<int> group_of_, g0_, g1_;  // g0_: the reused (larger) group
   std::vector<Eigen::Vector3d> x0_ref_;  // g0_ positions at its last rebuild
-  Eigen::MatrixXd G0inv_;                // g0's M^-1 (11 N_0)^2, per-particle layout, reference frame
+  std::vector<Eigen::Vector3d> x0_anchor_;  // g0_ positions at the last call that was not Follow
+  Eigen::Matrix3d G0Q_anchor_ = Eigen::Matrix3d::Identity();
+  Eigen::MatrixXd G0fac_;                // Cholesky factor of g0's M ([S; FT] order), reference frame
+  std::vector<int> G0perm_;              // per-particle index (11 per particle) -> [S; FT] index
+  Eigen::MatrixXd solve_g0(const Eigen::MatrixXd& B) const;  // M_00^-1 B, per-particle layout
   Eigen::MatrixXd G0uu_;                 // FT block of g0's M^-1 (6 N_0)^2, reference frame
-  Eigen::MatrixXd G0uu_lab_;             // the same turned by G0uu_lab_Q_
-  Eigen::Matrix3d G0uu_lab_Q_ = Eigen::Matrix3d::Zero();
+  // The far field of both groups in g0's reference frame (6N x 6N, DEM layout);
+  // Rinf_uu_ is Rb_ turned by G0Q_.
+  Eigen::MatrixXd Rb_;
   Eigen::MatrixXd G0e_;  // g0's M^-1 E_q (11 N_0 x 5, per-particle layout), reference frame
   Eigen::Matrix3d G0Q_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d G0c_ref_ = Eigen::Vector3d::Zero(), G0c_ = Eigen::Vector3d::Zero();
@@ -194,6 +210,8 @@ class StokesianSystem {
   Eigen::MatrixXd Rinf_ref_;  // 6N x 6N far-field resistance (Schur complement inverse) at x_ref_
   Eigen::MatrixXd Rinf_uu_;   // the same turned to the current configuration: Q Rinf_ref Q^T
   Eigen::Matrix3d Q_ = Eigen::Matrix3d::Identity();                           // x_ref_ frame -> current frame
+  std::vector<Eigen::Vector3d> x_anchor_;                                     // positions at the last call not Follow
+  Eigen::Matrix3d Q_anchor_ = Eigen::Matrix3d::Identity();                    // Q_ chosen there
   Eigen::Matrix<double, 5, 5> D5_ = Eigen::Matrix<double, 5, 5>::Identity();  // Q on stresslet 5-vectors
   bool rotated_ = false;
   std::vector<LubPair> lub_;

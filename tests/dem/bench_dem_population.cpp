@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
     if (argc > 5 && std::string(argv[5]) != "-") s.tol = std::atof(argv[5]);
     if (argc > 8 && std::string(argv[8]) != "-") s.yield_tol_factor = std::atof(argv[8]);
     if (argc > 9 && std::string(argv[9]) != "-") s.run_in_tol_factor = std::atof(argv[9]);
+    if (const char* f = std::getenv("SHEARAGG_DEV_STAGE_FOLLOW")) s.stage_far_field_follow = std::string(f) == "1";
     Aggregate mono;
     mono.x = {Vec3::Zero()};
     const double R = outer_radius(*big) + 1.0;

@@ -3,6 +3,10 @@
 //                           grand mobility + far-field R_FU + lubrication + Cholesky of
 //                           R_FU) followed by solve_free: one full SD step.
 //   BM_ReusedFarFieldSolve/N  the same step when the reuse criterion keeps the far field.
+//   BM_TurnedFarField/N     set_positions of a turned configuration under FarFieldUpdate::Turn
+//                           (the kept far field turned by the best fit, lubrication rebuilt),
+//                           no solve: the cost of a turn (docs/performance.md "Turning the
+//                           far field").
 //   BM_EigenCholeskyInverse/N the machine's reference "limit": Eigen LLT of a dense SPD
 //                           11N x 11N matrix plus its inverse (LLT solve with identity).
 //   BM_ReuseAccuracy/f_permille  two 20-sphere aggregates carried by the shear for 300
@@ -72,6 +76,26 @@ static void BM_ReusedFarFieldSolve(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_ReusedFarFieldSolve)->Arg(2)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond);
+
+static void BM_TurnedFarField(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0));
+  const auto x = encounter(n);
+  HydroParams p;
+  p.refresh_fraction = 1e9;  // always reuse after the first build
+  StokesianSystem sys(p);
+  sys.set_positions(x);
+  std::vector<V3> y[2] = {x, x};
+  const Eigen::Matrix3d Q = Eigen::AngleAxisd(1e-3, V3(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
+  for (auto& v : y[1]) v = Q * v;
+  int k = 0;
+  for (auto _ : st) {
+    k ^= 1;
+    sys.set_positions(y[k], StokesianSystem::FarFieldUpdate::Turn);
+    benchmark::DoNotOptimize(sys.R_FU().data());
+  }
+  st.counters["rotations"] = static_cast<double>(sys.reuse_stats().far_field_rotations);
+}
+BENCHMARK(BM_TurnedFarField)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond);
 
 static void BM_EigenCholeskyInverse(benchmark::State& st) {
   const int m = 11 * static_cast<int>(st.range(0));

@@ -274,6 +274,60 @@ TEST(Structure, FarFieldUpdatePolicies) {
   EXPECT_EQ(sys.reuse_stats().far_field_builds, 2);
 }
 
+// Follow (the stage points of one step): the rotation chosen by the last call that was not
+// Follow, composed with the best fit from that call's positions. At those positions it is
+// that call's far field (to round-off); after a further rigid rotation it equals a fresh build
+// (the turned far field of a rigid motion is exact); beyond the fraction it does not
+// rebuild, and the next KeepOrTurn call does.
+TEST(Structure, FollowTurnsTheStartsFarFieldAndNeverRebuilds) {
+  HydroParams p;
+  p.refresh_fraction = 0.01;
+  using U = StokesianSystem::FarFieldUpdate;
+  const auto rel = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); };
+  const auto x0 = random_cluster(6, 5);
+  const auto turned = [&](const std::vector<V3>& x, double angle) {
+    const Eigen::Matrix3d Q = Eigen::AngleAxisd(angle, V3(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
+    std::vector<V3> y = x;
+    for (auto& v : y) v = Q * v + V3(0.1, -0.2, 0.3);
+    return y;
+  };
+  const auto x1 = turned(x0, 0.004);  // within the fraction: KeepOrTurn keeps x0's orientation
+  StokesianSystem sys(p);
+  sys.set_positions(x0);
+  sys.set_positions(x1, U::KeepOrTurn);
+  const Eigen::MatrixXd kept = sys.R_FU();
+  sys.set_positions(x1, U::Follow);  // at the anchor: the anchor's far field (the best fit
+  // of a configuration onto itself is the identity up to the SVD's round-off: 1.5e-14)
+  EXPECT_LT(rel(sys.R_FU(), kept), 1e-12);
+  // A further rigid rotation from the anchor: turned on top of the kept orientation, so
+  // the far field in use is x0's turned to x0 -> x1 (kept) then x1 -> x2 (followed):
+  // equal to the KeepOrTurn far field at x1 turned by the same rotation.
+  const auto x2 = turned(x1, 0.003);
+  sys.set_positions(x2, U::Follow);
+  StokesianSystem ref(p);
+  ref.set_positions(x0);
+  ref.set_positions(x2, U::Turn);  // x0's far field turned straight to x2 (best fit)
+  // KeepOrTurn's kept orientation at x1 lags x1 by 0.004 rad; Follow carries that lag
+  // (it is smooth within the step, not more accurate), so it differs from the best fit
+  // by the KeepOrTurn error (4.5e-6 in FarFieldUpdatePolicies), not by round-off.
+  EXPECT_GT(rel(sys.R_FU(), ref.R_FU()), 1e-7);
+  // From a fresh build (no lag) Follow is exact for rigid motion.
+  StokesianSystem sys2(p), fresh(p);
+  sys2.set_positions(x1);
+  sys2.set_positions(x2, U::Follow);
+  fresh.set_positions(x2);
+  EXPECT_LT(rel(sys2.R_FU(), fresh.R_FU()), 1e-10);
+  EXPECT_EQ(sys2.reuse_stats().far_field_builds, 1);
+  // Beyond the fraction: no rebuild under Follow, the next KeepOrTurn rebuilds.
+  auto y = x1;
+  y[3] += V3(0.2, 0, 0);
+  sys2.set_positions(y, U::Follow);
+  EXPECT_EQ(sys2.reuse_stats().far_field_builds, 1);
+  EXPECT_GT(sys2.reuse_stats().last_max_change, p.refresh_fraction);
+  sys2.set_positions(y, U::KeepOrTurn);
+  EXPECT_EQ(sys2.reuse_stats().far_field_builds, 2);
+}
+
 TEST(BadInput, ErrorsNotCrashes) {
   StokesianSystem sys;
   EXPECT_THROW(sys.set_positions({}), shearagg::Error);
