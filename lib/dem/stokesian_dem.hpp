@@ -50,10 +50,12 @@ struct DemSettings {
   // restore the uniform tolerance.
   double yield_tol_factor = 10.0;
   double run_in_tol_factor = 10.0;
-  // Far field at the stage points of an implicit step (docs/dem.md "Smooth far-field
-  // reuse"): false, the reuse rule applied again at each stage point (KeepOrTurn, which
-  // can turn or rebuild between two stages); true, the rotation chosen at the step's start
-  // followed by the best-fit rotation to the stage point (FarFieldUpdate::Follow).
+  // Far field at the stage points of an implicit step (development, not a configuration
+  // value; docs/dem.md "The far field at the stage points"): false, the reuse rule applied
+  // again at each stage point (KeepOrTurn, which can turn or rebuild between two stages);
+  // true, the rotation chosen at the step's start followed by the best-fit rotation to the
+  // stage point (FarFieldUpdate::Follow): no rejections from the reuse rule, but at f 0.01
+  // outside the default's band on whole B encounters.
   bool stage_far_field_follow = false;
   // DemIntegrator::Rigid: a body takes the shape of its quasi-static deformation
   // when that exceeds this somewhere (units of a; docs/dem.md "Rigid clusters").

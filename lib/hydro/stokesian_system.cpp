@@ -23,8 +23,9 @@ namespace {
 // dst = D src D^T for D = diag(Q, Q, ...) (3 x 3 blocks), src symmetric: every 3 x 3
 // block turned, Q B_ij Q^T. As two passes over block columns with a transpose between
 // them, (src D^T)^T D^T = D src D^T: each pass a product of n x 3 column panels with
-// Q^T, contiguous and vectorized, instead of 4 n^2 / 9 separate 3 x 3 products
-// (measured 8x faster at n = 312, docs/performance.md "Turning the far field").
+// Q^T, contiguous and vectorized, instead of 4 n^2 / 9 separate 3 x 3 products (a turned
+// set_positions with its R_FU 9-21 % faster at N = 50-200: BM_TurnedFarField,
+// docs/performance.md "Turning the far field").
 void turn_blocks(const Eigen::MatrixXd& src, const Eigen::Matrix3d& Q, Eigen::MatrixXd& dst) {
   const Eigen::Index n = src.rows();
   const Eigen::Matrix3d QT = Q.transpose();

@@ -3,7 +3,8 @@
 // meeting a monomer: its rate grows as R_ij^3).
 // Usage: bench_dem_population SNAPSHOT.h5 AGGREGATE_ID [integrator=implicit] [fraction=1] [tol=config]
 //                             [far_field_refresh=config] [far_field_coupling=config]
-//                             [yield_tol_factor] [run_in_tol_factor]   ("-": the default)
+//                             [yield_tol_factor] [run_in_tol_factor] [follow]   ("-": the default;
+//                             "follow": DemSettings::stage_far_field_follow)
 // Placement: E7 offset (0.2, 0.35) R_ij, 5 R_ij upstream; orientation as stored.
 // fraction < 1 simulates that fraction of the E20 duration and extrapolates linearly
 // (marked ~). Prints one Markdown row; the diagnostics go to stderr.
@@ -43,7 +44,7 @@ int main(int argc, char** argv) {
     if (argc > 5 && std::string(argv[5]) != "-") s.tol = std::atof(argv[5]);
     if (argc > 8 && std::string(argv[8]) != "-") s.yield_tol_factor = std::atof(argv[8]);
     if (argc > 9 && std::string(argv[9]) != "-") s.run_in_tol_factor = std::atof(argv[9]);
-    if (const char* f = std::getenv("SHEARAGG_DEV_STAGE_FOLLOW")) s.stage_far_field_follow = std::string(f) == "1";
+    s.stage_far_field_follow = argc > 10 && std::string(argv[10]) == "follow";
     Aggregate mono;
     mono.x = {Vec3::Zero()};
     const double R = outer_radius(*big) + 1.0;

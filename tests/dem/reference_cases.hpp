@@ -9,7 +9,6 @@
 // do not depend on the generators below staying the same; bonds are rebuilt from the
 // positions by make_system's touching rule (positions are stored round-trip exact).
 #pragma once
-#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -173,6 +172,7 @@ struct RunOverrides {
   std::string coupling;                     // hydrodynamics.far_field_coupling; empty: the default
   double yield_tol_factor = -1;             // DemSettings::yield_tol_factor; < 0: the default
   double run_in_tol_factor = -1;            // DemSettings::run_in_tol_factor; < 0: the default
+  bool stage_far_field_follow = false;      // DemSettings::stage_far_field_follow (development)
 };
 
 inline StoredResult run_case(const ReferenceCase& c, const RunOverrides& o, dem::DemReport* rep_out = nullptr,
@@ -184,7 +184,7 @@ inline StoredResult run_case(const ReferenceCase& c, const RunOverrides& o, dem:
   if (o.integrator) s.integrator = *o.integrator;
   if (o.tol > 0) s.tol = o.tol;
   if (o.yield_tol_factor > 0) s.yield_tol_factor = o.yield_tol_factor;
-  if (const char* f = std::getenv("SHEARAGG_DEV_STAGE_FOLLOW")) s.stage_far_field_follow = std::string(f) == "1";
+  s.stage_far_field_follow = o.stage_far_field_follow;
   if (o.run_in_tol_factor > 0) s.run_in_tol_factor = o.run_in_tol_factor;
   auto sys = make_system(c.xi, c.xj, cfg.springs_enabled());
   const dem::DemReport rep = dem::simulate(sys, c.duration, cfg, s);
