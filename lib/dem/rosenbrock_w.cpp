@@ -178,10 +178,15 @@ double RosenbrockW::step(double h) {
     if (!tab_.project_stage_chords) linearize_contacts(xs, fs);
     // f(Y_i) = V(Y_i): the hydrodynamics is re-evaluated at the stage point (the
     // lubrication of a rotating contact must turn with the pair; a resistance frozen at
-    // y_n would resist the rotation in the old normal direction).
-    st_.hs.set_positions(xs, tab_.smooth_far_field       ? FarFieldUpdate::TurnNoRebuild
-                             : st_.s.stage_far_field_follow ? FarFieldUpdate::Follow
-                                                           : FarFieldUpdate::KeepOrTurn);
+    // y_n would resist the rotation in the old normal direction). With the exact
+    // coupling of two aggregates the larger one's far field follows the start's choice
+    // smoothly (Follow): on a compact population-A aggregate meeting a monomer 5x closer
+    // to the yardstick than with the reuse rule at the stage (2.2e-3 against 1.05e-2 a;
+    // docs/dem.md "The far field at the stage points").
+    const bool follow = st_.s.stage_far_field_follow || st_.cfg.hydro.far_field_coupling == FarFieldCoupling::Exact;
+    st_.hs.set_positions(xs, tab_.smooth_far_field ? FarFieldUpdate::TurnNoRebuild
+                             : follow              ? FarFieldUpdate::Follow
+                                                   : FarFieldUpdate::KeepOrTurn);
     VecX rhs = st_.hs.solve_free(fs, 1.0).U_Omega;
     for (int j = 0; j < i; ++j) rhs += tab_.c[i][j] * v[static_cast<size_t>(j)];
     v[static_cast<size_t>(i)] = stage.solve(R_ * rhs);
