@@ -3,7 +3,10 @@
 # time range (docs/workflow.md, "Reference run"). Segments of 50 events: 24 jobs per chain.
 run: reference
 variants:                 # name: population model + model overrides (docs/workflow.md)
-  A: {population: A}
+  # A with the exact far-field coupling: on its compact aggregates 5x closer to the tight
+  # solution at the same cost; B keeps the default, which is as accurate there and 1.4x
+  # cheaper (docs/dem.md, "The far field at the stage points").
+  A: {population: A, model: {hydrodynamics: {far_field_coupling: exact}}}
   B: {population: B}
 realizations: 3
 seed_base: 20240
