@@ -258,9 +258,9 @@ void StokesianSystem::set_positions_grouped(const std::vector<Eigen::Vector3d>& 
   for (int k = 0; k < N0; ++k) y0[k] = body(x0[k]);
   for (int l = 0; l < N1; ++l) y1[l] = body(x1[l]);
   // Exact coupling, at every call: Z = M_00^-1 M_01, S, and the far field of both groups
-  // in g0's reference frame (Rb_). (Kept within a fraction of the pair vectors between
-  // the groups it was measured 2-10x further from the yardstick on whole small
-  // encounters: docs/hydro.md "Two aggregates".)
+  // in g0's reference frame (Rb_). (A coupling kept while the pair vectors between the
+  // groups stay within a fraction was measured 2-10x further from the yardstick on whole
+  // small encounters: docs/hydro.md "Two aggregates".)
   {
     const Eigen::MatrixXd M01 = cross_mobility(y0, y1, a, mu);  // per-particle layout
     Eigen::MatrixXd S = grand_mobility(y1, a, mu);
