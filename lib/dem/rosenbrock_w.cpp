@@ -38,16 +38,6 @@ class StageSolver {
   bool use_lu_ = false;
 };
 
-// Whether the hydrodynamics couples the two aggregates exactly (StokesianSystem::set_groups
-// with a smaller aggregate of at most max_coupled_particles; larger pairs fall back to
-// the reuse rule of one configuration).
-bool exact_coupling_active(const FlexibleState& st) {
-  if (st.cfg.hydro.far_field_coupling != FarFieldCoupling::Exact) return false;
-  const auto n1 = std::count(st.sys.origin.begin(), st.sys.origin.end(), 1);
-  const auto small = std::min<std::ptrdiff_t>(n1, static_cast<std::ptrdiff_t>(st.sys.origin.size()) - n1);
-  return small > 0 && small <= hydro::StokesianSystem::max_coupled_particles;
-}
-
 }  // namespace
 
 RosenbrockTableau RosenbrockTableau::from_classical(std::string name, const MatX& alpha, const MatX& Gamma,
@@ -193,7 +183,7 @@ double RosenbrockW::step(double h) {
     // smoothly (Follow): on a compact population-A aggregate meeting a monomer 5x closer
     // to the yardstick than with the reuse rule at the stage (2.2e-3 against 1.05e-2 a;
     // docs/dem.md "The far field at the stage points").
-    const bool follow = st_.s.stage_far_field_follow || exact_coupling_active(st_);
+    const bool follow = st_.s.stage_far_field_follow || st_.hs.groups_coupled();
     st_.hs.set_positions(xs, tab_.smooth_far_field ? FarFieldUpdate::TurnNoRebuild
                              : follow              ? FarFieldUpdate::Follow
                                                    : FarFieldUpdate::KeepOrTurn);

@@ -99,6 +99,9 @@ class StokesianSystem {
   // Needs HydroParams::stresslets = false (Error(Internal) otherwise).
   void set_groups(const std::vector<int>& group_of);
   static constexpr int max_coupled_particles = 24;
+  // Whether the two groups are coupled exactly now (set_groups with a smaller group of at
+  // most max_coupled_particles; otherwise the single-configuration rule is in use).
+  bool groups_coupled() const { return grouped_active() && static_cast<int>(group_of_.size()) == n_; }
 
   int size() const { return n_; }
   const std::vector<Eigen::Vector3d>& positions() const { return x_; }
