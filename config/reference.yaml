@@ -4,9 +4,13 @@
 run: reference
 variants:                 # name: population model + model overrides (docs/workflow.md)
   # A with the exact far-field coupling: on its compact aggregates 5x closer to the tight
-  # solution at the same cost; B keeps the default, which is as accurate there and 1.4x
-  # cheaper (docs/dem.md, "The far field at the stage points").
-  A: {population: A, model: {hydrodynamics: {far_field_coupling: exact}}}
+  # solution at the same cost (docs/dem.md, "The far field at the stage points"); its
+  # far_field_refresh stays at 0.01, the value its chains were started with (the default
+  # became 0.005 on 2026-12-21: the larger aggregate of a compact A pair barely deforms,
+  # so the exact coupling rebuilds it about once per encounter either way). B runs the
+  # defaults (reused far field, f 0.005, the lag-corrected error estimate: docs/dem.md,
+  # "The embedded solution on spring modes"); its chains were restarted on 2026-12-21.
+  A: {population: A, model: {hydrodynamics: {far_field_coupling: exact, far_field_refresh: 0.01}}}
   B: {population: B}
 realizations: 3
 seed_base: 20240

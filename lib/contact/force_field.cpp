@@ -180,6 +180,20 @@ Eigen::VectorXd Jacobian::apply(const Eigen::VectorXd& v) const {
   return y;
 }
 
+Eigen::VectorXd Jacobian::apply_springs_symmetric(const Eigen::VectorXd& v) const {
+  SHEARAGG_CHECK(v.size() == 6 * n_particles, "Jacobian::apply_springs_symmetric: wrong vector size");
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(v.size());
+  for (const SpringBlock& s : springs) {
+    Eigen::Matrix<double, 12, 1> w;
+    w << v.segment<6>(6 * s.a), v.segment<6>(6 * s.b);
+    const Mat12 js = 0.5 * (s.j + s.j.transpose());
+    const Eigen::Matrix<double, 12, 1> z = js * w;
+    y.segment<6>(6 * s.a) += z.head<6>();
+    y.segment<6>(6 * s.b) += z.tail<6>();
+  }
+  return y;
+}
+
 // ---------------- ForceField ----------------
 
 ForceAndSlope ForceField::central_force(double h, bool in_contact) const {

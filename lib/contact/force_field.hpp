@@ -85,6 +85,9 @@ struct Jacobian {
   Eigen::MatrixXd dense() const;
   void add_triplets(std::vector<Eigen::Triplet<double>>& out, double scale = 1.0) const;
   Eigen::VectorXd apply(const Eigen::VectorXd& v) const;  // J v, matrix-free
+  // sym(J_springs) v, matrix-free: the spring blocks only, each as 0.5 (j + j^T) (the
+  // spring part of sym(J), since a block's transpose lands on the transposed positions).
+  Eigen::VectorXd apply_springs_symmetric(const Eigen::VectorXd& v) const;
 };
 
 // What advance()/update_contacts() changed.

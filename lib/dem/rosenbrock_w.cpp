@@ -203,7 +203,16 @@ double RosenbrockW::step(double h) {
   // components in quasi-equilibrium (JKR normal mode, springs) do not dictate the step.
   VecX eincr = tab_.e[0] * v[0] + tab_.e[1] * v[1];
   for (int i = 2; i < ns; ++i) eincr += tab_.e[i] * v[static_cast<size_t>(i)];
-  const VecX err_raw = h * eincr;
+  VecX err_raw = h * eincr;
+  // ROS2's embedded solution y + h k1 is the linearly implicit Euler step: on a mode the
+  // stage matrix holds with rate lambda (gamma h lambda of order 0.01-1: the bending of
+  // spring-bonded arms) it lags the flow by gamma h^2 lambda v, a first-order error of the
+  // stage that the second-order solution does not have (a W-method is second order for
+  // any stage Jacobian). Taking y + h k1 - gamma h^2 A^-1 sym(J_s) k1 instead (J_s: the
+  // spring blocks) removes that lag to O(h^3) on those modes and stays bounded on stiff
+  // ones (docs/dem.md "The embedded solution on spring modes").
+  if (tab_.embedded_order == 1 && st_.s.spring_lag_correction && !jac_.springs.empty())
+    err_raw += (tab_.gamma * h * h) * stage.solve(jac_.apply_springs_symmetric(v[0]));
   const VecX err = stage.solve(R_ * err_raw);
   std::vector<Vec3> xn(st_.x), theta(static_cast<size_t>(st_.n));
   for (int b = 0; b < st_.n; ++b) {

@@ -57,6 +57,13 @@ struct DemSettings {
   // stage point (FarFieldUpdate::Follow): no rejections from the reuse rule, but at f 0.01
   // outside the default's band on whole B encounters.
   bool stage_far_field_follow = false;
+  // Embedded solution of the default ROS2 step (development switch, not a configuration
+  // value; docs/dem.md "The embedded solution on spring modes"): true (default),
+  // y + h k1 - gamma h^2 A^-1 sym(J_springs) k1, free of the lag gamma h^2 lambda v of the
+  // linearly implicit stage on spring modes of moderate rate lambda (1.7-1.9x fewer steps
+  // on population-B aggregates); false, the linearly implicit Euler step y + h k1 (before
+  // 2026-12-21). Population A (no springs) is the same either way.
+  bool spring_lag_correction = true;
   // DemIntegrator::Rigid: a body takes the shape of its quasi-static deformation
   // when that exceeds this somewhere (units of a; docs/dem.md "Rigid clusters").
   double rigid_reshape_tol = 0.005;

@@ -200,5 +200,31 @@ TEST(ContactJacobian, SparseDenseAndMatrixFreeFormsAgree) {
             1e-9 * D.cwiseAbs().maxCoeff());
 }
 
+TEST(ContactJacobian, SymmetricSpringPartMatchesTheDenseForm) {
+  // apply_springs_symmetric (the lag correction of the implicit integrator's error
+  // estimate, docs/dem.md) is sym(J) restricted to the spring blocks: the dense
+  // Jacobian of the springs alone, symmetrized.
+  const ContactModel m = reference_model(PopulationModel::B);
+  const ForceField ff(m);
+  std::mt19937_64 rng(16);
+  const testing::Config c = random_cluster(m, 10, rng, 0.002, 0.3);
+  Eigen::VectorXd f;
+  Jacobian J;
+  ff.evaluate(c.x, c.contacts, f, &J);
+  ASSERT_FALSE(J.springs.empty());
+  Jacobian Js = J;
+  Js.central.clear();
+  const Eigen::MatrixXd D = Js.dense();
+  const Eigen::MatrixXd S = 0.5 * (D + D.transpose());
+  // The spring blocks of a strained cluster are not symmetric (E13-E14 are a gradient
+  // only up to O(|xi|/2a)), so the test tells sym(J) from J.
+  ASSERT_GT((D - D.transpose()).cwiseAbs().maxCoeff(), 1e-6 * D.cwiseAbs().maxCoeff());
+  std::normal_distribution<double> g;
+  Eigen::VectorXd v(D.cols());
+  for (int i = 0; i < v.size(); ++i) v[i] = g(rng);
+  // Rounding only: one 12 x 12 product per bond against a dense product.
+  EXPECT_LT((J.apply_springs_symmetric(v) - S * v).cwiseAbs().maxCoeff(), 1e-12 * (S * v).cwiseAbs().maxCoeff());
+}
+
 }  // namespace
 }  // namespace shearagg::contact

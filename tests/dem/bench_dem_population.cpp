@@ -3,8 +3,9 @@
 // meeting a monomer: its rate grows as R_ij^3).
 // Usage: bench_dem_population SNAPSHOT.h5 AGGREGATE_ID [integrator=implicit] [fraction=1] [tol=config]
 //                             [far_field_refresh=config] [far_field_coupling=config]
-//                             [yield_tol_factor] [run_in_tol_factor] [follow]   ("-": the default;
-//                             "follow": DemSettings::stage_far_field_follow)
+//                             [yield_tol_factor] [run_in_tol_factor] [FLAGS]   ("-": the default;
+//                             FLAGS: comma-separated development flags, reference_cases.hpp
+//                             apply_dev_flags: follow, lag, nolag)
 // Placement: E7 offset (0.2, 0.35) R_ij, 5 R_ij upstream; orientation as stored.
 // fraction < 1 simulates that fraction of the E20 duration and extrapolates linearly
 // (marked ~). Prints one Markdown row; the diagnostics go to stderr.
@@ -13,6 +14,7 @@
 #include <string>
 
 #include "dem_test_util.hpp"
+#include "reference_cases.hpp"
 #include "population/geometry.hpp"
 #include "population/snapshot_io.hpp"
 
@@ -44,7 +46,11 @@ int main(int argc, char** argv) {
     if (argc > 5 && std::string(argv[5]) != "-") s.tol = std::atof(argv[5]);
     if (argc > 8 && std::string(argv[8]) != "-") s.yield_tol_factor = std::atof(argv[8]);
     if (argc > 9 && std::string(argv[9]) != "-") s.run_in_tol_factor = std::atof(argv[9]);
-    s.stage_far_field_follow = argc > 10 && std::string(argv[10]) == "follow";
+    if (argc > 10) {
+      std::optional<bool> lag;
+      testing::apply_dev_flags(argv[10], s.stage_far_field_follow, lag);
+      if (lag) s.spring_lag_correction = *lag;
+    }
     Aggregate mono;
     mono.x = {Vec3::Zero()};
     const double R = outer_radius(*big) + 1.0;

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr,
                  "usage: dem_reference golden|yardstick OUTDIR [filter] | compare DIR [integrator] [tol] "
-                 "[far_field_refresh] [filter] [exact|reused] [yield_tol_factor] [run_in_tol_factor] [follow]\n");
+                 "[far_field_refresh] [filter] [exact|reused] [yield_tol_factor] [run_in_tol_factor] [FLAGS: follow,lag,nolag]\n");
     return 2;
   }
   const std::string mode = argv[1], dir = argv[2];
@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
       if (argc > 7 && std::string(argv[7]) != "-") o.coupling = argv[7];
       o.yield_tol_factor = arg_or(argc, argv, 8, -1);
       o.run_in_tol_factor = arg_or(argc, argv, 9, -1);
-      o.stage_far_field_follow = argc > 10 && std::string(argv[10]) == "follow";
+      if (argc > 10) apply_dev_flags(argv[10], o.stage_far_field_follow, o.spring_lag_correction);
       std::printf(
           "| case | N | stored steps | steps (rejected) | wall (s) | same graph | bonds | max final \\|dx\\| (a) | "
           "notes |\n");

@@ -9,10 +9,12 @@
 // do not depend on the generators below staying the same; bonds are rebuilt from the
 // positions by make_system's touching rule (positions are stored round-trip exact).
 #pragma once
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -173,7 +175,24 @@ struct RunOverrides {
   double yield_tol_factor = -1;             // DemSettings::yield_tol_factor; < 0: the default
   double run_in_tol_factor = -1;            // DemSettings::run_in_tol_factor; < 0: the default
   bool stage_far_field_follow = false;      // DemSettings::stage_far_field_follow (development)
+  std::optional<bool> spring_lag_correction;  // DemSettings::spring_lag_correction; unset: the default
 };
+
+// Development flags of the benches, comma-separated: "follow"
+// (DemSettings::stage_far_field_follow), "lag" / "nolag" (DemSettings::spring_lag_correction
+// on / off); "-" or empty: none.
+inline void apply_dev_flags(const std::string& flags, bool& follow, std::optional<bool>& lag) {
+  std::size_t pos = 0;
+  while (pos <= flags.size()) {
+    const std::size_t end = std::min(flags.find(',', pos), flags.size());
+    const std::string f = flags.substr(pos, end - pos);
+    if (f == "follow") follow = true;
+    else if (f == "lag") lag = true;
+    else if (f == "nolag") lag = false;
+    else if (!f.empty() && f != "-") throw std::runtime_error("unknown development flag '" + f + "'");
+    pos = end + 1;
+  }
+}
 
 inline StoredResult run_case(const ReferenceCase& c, const RunOverrides& o, dem::DemReport* rep_out = nullptr,
                              nlohmann::json extra = nlohmann::json::object()) {
@@ -185,6 +204,7 @@ inline StoredResult run_case(const ReferenceCase& c, const RunOverrides& o, dem:
   if (o.tol > 0) s.tol = o.tol;
   if (o.yield_tol_factor > 0) s.yield_tol_factor = o.yield_tol_factor;
   s.stage_far_field_follow = o.stage_far_field_follow;
+  if (o.spring_lag_correction) s.spring_lag_correction = *o.spring_lag_correction;
   if (o.run_in_tol_factor > 0) s.run_in_tol_factor = o.run_in_tol_factor;
   auto sys = make_system(c.xi, c.xj, cfg.springs_enabled());
   const dem::DemReport rep = dem::simulate(sys, c.duration, cfg, s);

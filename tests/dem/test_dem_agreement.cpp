@@ -98,7 +98,8 @@ TEST(DemAgreement, ImplicitMatchesTheExplicitReferenceOnShortenedEncounters) {
 TEST(DemAgreement, DefaultIntegratorConvergesWithTheTolerance) {
   // Monomer onto a dimer, 1/gammadot after release 1.1 a from contact; the solution at
   // tol = 1e-7 is the yardstick. The deviation must shrink with the tolerance
-  // (measured: 0.085, 0.0092, 9.4e-4, 1.5e-4 a at 1e-3 .. 1e-6: about first order).
+  // (measured 2026-12-21, spring lag correction and f 0.005: 0.072, 0.014, 1.5e-3,
+  // 9.4e-5 a at 1e-3 .. 1e-6; before them 0.085, 0.0092, 9.4e-4, 1.5e-4 a).
   const RunConfig cfg = dem_config("B");
   auto base = make_system({Vec3(0, 0, -1), Vec3(0, 0, 1)}, {Vec3(0.4, 0.8, -3.8)}, true);
   auto run = [&](double tol) {
@@ -117,12 +118,50 @@ TEST(DemAgreement, DefaultIntegratorConvergesWithTheTolerance) {
     EXPECT_EQ(graph(s), graph(best)) << "tol " << tol;
     EXPECT_LT(d, prev) << "no convergence at tol " << tol;
     prev = d;
-    // At the default tolerance: 9.4e-4 a measured; 5e-3 a allows for platform round-off
-    // in the step-size sequence (the deviation is the phase of the tumble).
+    // At the default tolerance: 1.5e-3 a measured (9.4e-4 before the lag correction);
+    // 5e-3 a allows for platform round-off in the step-size sequence (the deviation is
+    // the phase of the tumble).
     if (tol == cfg.dem.abs_tol) {
       EXPECT_LT(d, 5e-3);
     }
   }
+}
+
+// The lag correction of ROS2's embedded solution (DemSettings::spring_lag_correction,
+// docs/dem.md "The embedded solution on spring modes"): a population-B random tree of
+// 20 particles tumbling alone for 2/gammadot, far field exact at every evaluation so
+// that only the error control differs. Yardstick: the uncorrected estimate at tol 1e-7.
+// The correction must take fewer steps for an error of the same order: it removes a
+// term of the estimate, not of the solution. Measured 2026-12-21: 674 steps and 2.3e-4 a
+// corrected, 903 steps and 8.4e-5 a uncorrected. Bounds: at most 0.8x the steps
+// (a correction with the wrong sign or switched off gives 1x or more), and at most 4x
+// the deviation (the steps are 1.34x longer and the deviation is the phase of the
+// tumble, which grows faster than the step: 2.7x measured; a correction much too large
+// makes the estimate lose the spring modes and the steps run away). 2.3e-4 a over
+// 2/gammadot is far inside the default's band (1e-2 a at N = 50, docs/dem.md).
+TEST(DemAgreement, SpringLagCorrectionTakesFewerStepsForTheSameError) {
+  const RunConfig cfg = dem_config("B", {{"hydrodynamics", {{"far_field_refresh", 0.0}}}});
+  auto base = make_system(random_cluster(20, 5), {Vec3(0, 0, -40)}, true);
+  auto run = [&](bool lag, double tol, std::int64_t* steps) {
+    auto s = base;
+    dem::DemSettings st = dem::DemSettings::from_config(cfg);
+    st.tol = tol;
+    st.spring_lag_correction = lag;
+    st.yield_tol_factor = st.run_in_tol_factor = 1;
+    const dem::DemReport rep = dem::simulate(s, 2.0, cfg, st);
+    if (steps) *steps = rep.steps;
+    return s;
+  };
+  const auto best = run(false, 1e-7, nullptr);
+  std::int64_t n_lag = 0, n_plain = 0;
+  const auto with = run(true, 1e-5, &n_lag);
+  const auto without = run(false, 1e-5, &n_plain);
+  const double d_lag = max_distance(with, best), d_plain = max_distance(without, best);
+  std::printf("tol 1e-5: corrected %lld steps, %.3e a; uncorrected %lld steps, %.3e a\n",
+              static_cast<long long>(n_lag), d_lag, static_cast<long long>(n_plain), d_plain);
+  EXPECT_EQ(graph(with), graph(best));
+  EXPECT_LT(static_cast<double>(n_lag), 0.8 * static_cast<double>(n_plain));
+  EXPECT_LT(d_lag, 4.0 * d_plain + 1e-5);
 }
 
 // The third-order W-method (ROS34PW2, in development: DemSettings only) converges to the
