@@ -198,32 +198,18 @@ TEST(ContactJacobian, SparseDenseAndMatrixFreeFormsAgree) {
   J.add_to(M, 2.0);
   EXPECT_LT((M - Eigen::MatrixXd::Identity(D.rows(), D.cols()) - 2.0 * D).cwiseAbs().maxCoeff(),
             1e-9 * D.cwiseAbs().maxCoeff());
-}
-
-TEST(ContactJacobian, SymmetricSpringPartMatchesTheDenseForm) {
   // apply_springs_symmetric (the lag correction of the implicit integrator's error
-  // estimate, docs/dem.md) is sym(J) restricted to the spring blocks: the dense
-  // Jacobian of the springs alone, symmetrized.
-  const ContactModel m = reference_model(PopulationModel::B);
-  const ForceField ff(m);
-  std::mt19937_64 rng(16);
-  const testing::Config c = random_cluster(m, 10, rng, 0.002, 0.3);
-  Eigen::VectorXd f;
-  Jacobian J;
-  ff.evaluate(c.x, c.contacts, f, &J);
+  // estimate, docs/dem.md "The embedded solution on spring modes") is sym(J) restricted
+  // to the spring blocks. Those are not symmetric on a strained cluster (E13-E14 are a
+  // gradient only up to O(|xi|/2a)), so the check tells sym(J_s) from J_s.
   ASSERT_FALSE(J.springs.empty());
   Jacobian Js = J;
   Js.central.clear();
-  const Eigen::MatrixXd D = Js.dense();
-  const Eigen::MatrixXd S = 0.5 * (D + D.transpose());
-  // The spring blocks of a strained cluster are not symmetric (E13-E14 are a gradient
-  // only up to O(|xi|/2a)), so the test tells sym(J) from J.
-  ASSERT_GT((D - D.transpose()).cwiseAbs().maxCoeff(), 1e-6 * D.cwiseAbs().maxCoeff());
-  std::normal_distribution<double> g;
-  Eigen::VectorXd v(D.cols());
-  for (int i = 0; i < v.size(); ++i) v[i] = g(rng);
+  const Eigen::MatrixXd Ds = Js.dense();
+  const Eigen::MatrixXd Ss = 0.5 * (Ds + Ds.transpose());
+  ASSERT_GT((Ds - Ds.transpose()).cwiseAbs().maxCoeff(), 1e-6 * Ds.cwiseAbs().maxCoeff());
   // Rounding only: one 12 x 12 product per bond against a dense product.
-  EXPECT_LT((J.apply_springs_symmetric(v) - S * v).cwiseAbs().maxCoeff(), 1e-12 * (S * v).cwiseAbs().maxCoeff());
+  EXPECT_LT((J.apply_springs_symmetric(v) - Ss * v).cwiseAbs().maxCoeff(), 1e-12 * (Ss * v).cwiseAbs().maxCoeff());
 }
 
 }  // namespace
