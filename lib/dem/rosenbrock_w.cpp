@@ -205,7 +205,7 @@ double RosenbrockW::step(double h) {
   for (int i = 2; i < ns; ++i) eincr += tab_.e[i] * v[static_cast<size_t>(i)];
   VecX err_raw = h * eincr;
   // ROS2's embedded solution y + h k1 is the linearly implicit Euler step: on a mode the
-  // stage matrix holds with rate lambda (gamma h lambda of order 0.01-1: the bending of
+  // stage matrix holds with rate lambda (gamma h lambda of order 0.005-1: the bending of
   // spring-bonded arms) it lags the flow by gamma h^2 lambda v, a first-order error of the
   // stage that the second-order solution does not have (a W-method is second order for
   // any stage Jacobian). Taking y + h k1 - gamma h^2 A^-1 sym(J_s) k1 instead (J_s: the
