@@ -794,6 +794,10 @@ def t_clone(c):
               and all(x["size_i"] >= 1 and x["size_j"] >= 1 and x["wall_s"] >= x["dem_wall_s"] >= 0
                   and x["dem_cpu_s"] > 0 for x in rows),
               f"{pr}: event costs {rows}")
+        tools = r.get("tools", {})
+        check(sorted(tools) == ["dem-encounter", "mc-schedule", "population-update"]
+              and all(len(t["sha256"]) == 64 and os.path.isabs(t["path"]) and t["version"].startswith("shearagg")
+                      for t in tools.values()), f"{pr}: tools {tools}")
     p = c.smk(clone, cfg["_path"], ["-n", "summary"])
     check("Nothing to be done" in p.stdout + p.stderr, f"the clone has work left after its run:\n{p.stdout[-2000:]}")
     # 5) The original folder resumes its stopped segment from work/; both end with the same result.

@@ -72,6 +72,20 @@ class Segment:
     def tool(self, name):
         return os.path.join(self.bin, name) if self.bin else name
 
+    def tools_record(self):
+        """Which binaries computed the segment: the resolved path, the sha256 and the
+        --version line of each tool it runs (docs/workflow.md, the progress record)."""
+        out = {}
+        for name in ("mc-schedule", "dem-encounter", "population-update"):
+            path = shutil.which(self.tool(name))
+            if path is None:
+                raise WorkflowScriptError(f"cannot find {self.tool(name)} to record it")
+            path = os.path.realpath(path)
+            r = subprocess.run([path, "--version"], capture_output=True, text=True, timeout=60)
+            out[name] = {"path": path, "sha256": sha256(path),
+                         "version": (r.stdout.strip().splitlines() or [""])[0]}
+        return out
+
     def run(self, name, args, event, stderr_path=None):
         cmd = [self.tool(name)] + args
         t0 = time.monotonic()
@@ -316,6 +330,8 @@ class Segment:
             "inputs": {"config_sha256": self.ident["config_sha256"],
                        "start_snapshot_sha256": self.ident["start_snapshot_sha256"]},
             "snapshot_sha256": sha256(cur),
+            # the binaries that finished the segment (an earlier attempt may have run others)
+            "tools": self.tools_record(),
             # every event's pair sizes P_i, P_j, outcome and cost (s): the wall time per event class
             # (dem_cpu_s: user + system CPU time of dem-encounter; null for an event run before
             # this column existed)
