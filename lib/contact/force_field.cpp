@@ -162,6 +162,22 @@ void Jacobian::add_triplets(std::vector<Eigen::Triplet<double>>& out, double sca
   }
 }
 
+namespace {
+// y += (block of each bond) [v_a; v_b], scattered back to a and b.
+template <class BlockOf>
+void add_spring_products(const std::vector<SpringBlock>& springs, const Eigen::VectorXd& v, Eigen::VectorXd& y,
+                         BlockOf block_of) {
+  for (const SpringBlock& s : springs) {
+    Eigen::Matrix<double, 12, 1> w;
+    w << v.segment<6>(6 * s.a), v.segment<6>(6 * s.b);
+    const Mat12 j = block_of(s);
+    const Eigen::Matrix<double, 12, 1> z = j * w;
+    y.segment<6>(6 * s.a) += z.head<6>();
+    y.segment<6>(6 * s.b) += z.tail<6>();
+  }
+}
+}  // namespace
+
 Eigen::VectorXd Jacobian::apply(const Eigen::VectorXd& v) const {
   SHEARAGG_CHECK(v.size() == 6 * n_particles, "Jacobian::apply: wrong vector size");
   Eigen::VectorXd y = Eigen::VectorXd::Zero(v.size());
@@ -170,27 +186,14 @@ Eigen::VectorXd Jacobian::apply(const Eigen::VectorXd& v) const {
     y.segment<3>(6 * c.b) += dv;
     y.segment<3>(6 * c.a) -= dv;
   }
-  for (const SpringBlock& s : springs) {
-    Eigen::Matrix<double, 12, 1> w;
-    w << v.segment<6>(6 * s.a), v.segment<6>(6 * s.b);
-    const Eigen::Matrix<double, 12, 1> z = s.j * w;
-    y.segment<6>(6 * s.a) += z.head<6>();
-    y.segment<6>(6 * s.b) += z.tail<6>();
-  }
+  add_spring_products(springs, v, y, [](const SpringBlock& s) -> Mat12 { return s.j; });
   return y;
 }
 
 Eigen::VectorXd Jacobian::apply_springs_symmetric(const Eigen::VectorXd& v) const {
   SHEARAGG_CHECK(v.size() == 6 * n_particles, "Jacobian::apply_springs_symmetric: wrong vector size");
   Eigen::VectorXd y = Eigen::VectorXd::Zero(v.size());
-  for (const SpringBlock& s : springs) {
-    Eigen::Matrix<double, 12, 1> w;
-    w << v.segment<6>(6 * s.a), v.segment<6>(6 * s.b);
-    const Mat12 js = 0.5 * (s.j + s.j.transpose());
-    const Eigen::Matrix<double, 12, 1> z = js * w;
-    y.segment<6>(6 * s.a) += z.head<6>();
-    y.segment<6>(6 * s.b) += z.tail<6>();
-  }
+  add_spring_products(springs, v, y, [](const SpringBlock& s) -> Mat12 { return 0.5 * (s.j + s.j.transpose()); });
   return y;
 }
 
