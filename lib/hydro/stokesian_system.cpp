@@ -262,17 +262,26 @@ void StokesianSystem::set_positions_grouped(const std::vector<Eigen::Vector3d>& 
   // groups stay within a fraction was measured 2-10x further from the yardstick on whole
   // small encounters: docs/hydro.md "Two aggregates".)
   {
-    const Eigen::MatrixXd M01 = cross_mobility(y0, y1, a, mu);  // per-particle layout
+    // With M_00 = P^T L L^T P (L the kept factor, P the [S; FT] order): Y = L^-1 P M_01
+    // gives S = M_11 - Y^T Y, and the FT rows of Z = P^T L^-T Y are L_FF^-T Y_FT (L^-T
+    // is upper triangular), so one solve with the whole factor and one with its FT block
+    // replace the two whole solves of Z (only Z's FT rows are used, here and in
+    // grouped_rfe, where Z^T e_0 = M_01^T M_00^-1 e_0).
+    GM01_ = cross_mobility(y0, y1, a, mu);  // per-particle layout
+    const Eigen::Index n11 = 11 * N0, n6 = 6 * N0;
+    Eigen::MatrixXd Y(n11, 11 * N1);
+    for (Eigen::Index i = 0; i < n11; ++i) Y.row(G0perm_[static_cast<size_t>(i)]) = GM01_.row(i);
+    G0fac_.triangularView<Eigen::Lower>().solveInPlace(Y);
     Eigen::MatrixXd S = grand_mobility(y1, a, mu);
-    GZ_ = solve_g0(M01);
-    S.noalias() -= M01.transpose() * GZ_;
+    S.noalias() -= Y.transpose() * Y;
     GS_.compute(S);
     if (GS_.info() != Eigen::Success)
       fail(ErrorKind::Numerical, "hydro: Schur complement of the coupled far field is not positive definite");
     // FT blocks of M^-1 in g0's reference frame: M00^-1 + Z S^-1 Z^T, -Z S^-1, S^-1.
     const Eigen::MatrixXd Sinv = GS_.solve(Eigen::MatrixXd::Identity(11 * N1, 11 * N1));
-    Eigen::MatrixXd Zb(6 * N0, 11 * N1);  // FT rows of Z
-    for (int k = 0; k < 2 * N0; ++k) Zb.middleRows<3>(3 * k) = GZ_.middleRows<3>(11 * (k / 2) + 3 * (k % 2));
+    GZb_ = Y.bottomRows(n6);  // FT rows of Z, in the DEM's order [U_k, Omega_k] per particle
+    G0fac_.bottomRightCorner(n6, n6).triangularView<Eigen::Lower>().transpose().solveInPlace(GZb_);
+    const Eigen::MatrixXd& Zb = GZb_;
     Eigen::MatrixXd Sb(11 * N1, 6 * N1);  // FT columns of S^-1
     for (int m = 0; m < 2 * N1; ++m) Sb.middleCols<3>(3 * m) = Sinv.middleCols<3>(11 * (m / 2) + 3 * (m % 2));
     const Eigen::MatrixXd T = Zb * Sinv;  // 6 N0 x 11 N1
@@ -329,16 +338,15 @@ Eigen::VectorXd StokesianSystem::grouped_rfe(const Vec5& e_lab) const {
   const Vec5 e = to_basis(G0Q_.transpose() * from_basis(e_lab) * G0Q_);
   // M^-1 [0; e] by the block formula: v0 = M_00^-1 e_0, t = Z^T e_0 - e_1, u = S^-1 t,
   // (M^-1 e)_0 = v0 + Z u, (M^-1 e)_1 = -u.
-  const Eigen::VectorXd v0 = G0e_ * e;
-  Eigen::VectorXd e0 = Eigen::VectorXd::Zero(11 * N0), e1 = Eigen::VectorXd::Zero(11 * N1);
-  for (int k = 0; k < N0; ++k) e0.segment<5>(11 * k + 6) = e;
+  const Eigen::VectorXd v0 = G0e_ * e;  // M_00^-1 e_0
+  Eigen::VectorXd e1 = Eigen::VectorXd::Zero(11 * N1);
   for (int l = 0; l < N1; ++l) e1.segment<5>(11 * l + 6) = e;
-  const Eigen::VectorXd u = GS_.solve(GZ_.transpose() * e0 - e1);
-  const Eigen::VectorXd o0 = v0 + GZ_ * u;
+  const Eigen::VectorXd u = GS_.solve(GM01_.transpose() * v0 - e1);  // Z^T e_0 = M_01^T M_00^-1 e_0
+  const Eigen::VectorXd zu = GZb_ * u;                                 // FT rows of Z u
   Eigen::VectorXd out(6 * n_);
   for (int k = 0; k < N0; ++k) {
-    out.segment<3>(6 * g0_[k]) = G0Q_ * o0.segment<3>(11 * k);
-    out.segment<3>(6 * g0_[k] + 3) = G0Q_ * o0.segment<3>(11 * k + 3);
+    out.segment<3>(6 * g0_[k]) = G0Q_ * (v0.segment<3>(11 * k) + zu.segment<3>(6 * k));
+    out.segment<3>(6 * g0_[k] + 3) = G0Q_ * (v0.segment<3>(11 * k + 3) + zu.segment<3>(6 * k + 3));
   }
   for (int l = 0; l < N1; ++l) {
     out.segment<3>(6 * g1_[l]) = -(G0Q_ * u.segment<3>(11 * l));

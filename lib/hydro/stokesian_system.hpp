@@ -200,7 +200,8 @@ class StokesianSystem {
   Eigen::MatrixXd G0e_;  // g0's M^-1 E_q (11 N_0 x 5, per-particle layout), reference frame
   Eigen::Matrix3d G0Q_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d G0c_ref_ = Eigen::Vector3d::Zero(), G0c_ = Eigen::Vector3d::Zero();
-  Eigen::MatrixXd GZ_;              // M_00^-1 M_01, reference frame (11 N_0 x 11 N_1, per-particle layout)
+  Eigen::MatrixXd GM01_;            // M_01, reference frame (11 N_0 x 11 N_1, per-particle layout)
+  Eigen::MatrixXd GZb_;             // FT rows of Z = M_00^-1 M_01 (6 N_0 x 11 N_1, [U_k, Omega_k] per particle)
   Eigen::LLT<Eigen::MatrixXd> GS_;  // Schur complement S
   bool g0_valid_ = false;
 
