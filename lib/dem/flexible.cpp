@@ -19,7 +19,7 @@ FlexibleState::FlexibleState(EncounterSystem& sys_, const RunConfig& cfg_, const
       s(s_),
       model(contact::make_model(contact::params_from_config(cfg_), cfg_.units())),
       ff(model),
-      hs(dem_hydro_params(cfg_)),
+      hs(dem_hydro_params(cfg_, s_)),
       n(sys_.size()),
       x(sys_.x),
       t(t0),
@@ -79,6 +79,8 @@ void FlexibleState::finish(double wall_seconds) {
   rep.simulated_time = t;
   rep.far_field_builds = hs.reuse_stats().far_field_builds;
   rep.far_field_rotations = hs.reuse_stats().far_field_rotations;
+  rep.iterative_solves = hs.reuse_stats().iterative_solves;
+  rep.iterative_fallbacks = hs.reuse_stats().iterative_fallbacks;
   rep.wall_seconds = wall_seconds;
 }
 

@@ -25,6 +25,12 @@ hydro::HydroParams dem_hydro_params(const RunConfig& cfg) {
   return p;
 }
 
+hydro::HydroParams dem_hydro_params(const RunConfig& cfg, const DemSettings& s) {
+  hydro::HydroParams p = dem_hydro_params(cfg);
+  p.iterative_min_particles = s.iterative_min_particles;
+  return p;
+}
+
 DemSettings DemSettings::from_config(const RunConfig& cfg) {
   DemSettings s;
   s.integrator = cfg.dem.integrator;
@@ -44,6 +50,8 @@ nlohmann::json DemReport::to_json() const {
       {"min_gap_over_radius", min_gap_seen},
       {"far_field_builds", far_field_builds},
       {"far_field_rotations", far_field_rotations},
+      {"iterative_solves", iterative_solves},
+      {"iterative_fallbacks", iterative_fallbacks},
       {"accepted_limited_by", {{"translation", limited_by[0]}, {"rotation", limited_by[1]}, {"gap", limited_by[2]}}},
       {"rejected_by",
        {{"translation", rejected_by[0]},
@@ -125,6 +133,8 @@ void DemReport::append(const DemReport& later) {
   min_gap_seen = std::min(min_gap_seen, later.min_gap_seen);
   far_field_builds += later.far_field_builds;
   far_field_rotations += later.far_field_rotations;
+  iterative_solves += later.iterative_solves;
+  iterative_fallbacks += later.iterative_fallbacks;
   for (size_t i = 0; i < limited_by.size(); ++i) limited_by[i] += later.limited_by[i];
   for (size_t i = 0; i < rejected_by.size(); ++i) rejected_by[i] += later.rejected_by[i];
   steps_in_run_in += later.steps_in_run_in;

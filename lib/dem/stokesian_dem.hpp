@@ -64,6 +64,11 @@ struct DemSettings {
   // on population-B aggregates); false, the linearly implicit Euler step y + h k1 (before
   // 2026-12-21). Population A (no springs) is the same either way.
   bool spring_lag_correction = true;
+  // Mobility solves at the stage points by preconditioned conjugate gradients for
+  // encounters of at least this many particles (hydro::HydroParams::iterative_min_particles;
+  // not a configuration value: a method constant, measured in docs/hydro.md "Iterative
+  // mobility solves"); 0 = always factor.
+  int iterative_min_particles = 80;
   // DemIntegrator::Rigid: a body takes the shape of its quasi-static deformation
   // when that exceeds this somewhere (units of a; docs/dem.md "Rigid clusters").
   double rigid_reshape_tol = 0.005;
@@ -87,6 +92,9 @@ struct DemReport {
   int contacts_formed = 0, contacts_broken = 0, yields = 0;
   double min_gap_seen = 1e300;
   long far_field_builds = 0, far_field_rotations = 0;
+  // Stage-point mobility solves by conjugate gradients (DemSettings::iterative_min_particles):
+  // converged, and fallen back to a fresh factorization.
+  long iterative_solves = 0, iterative_fallbacks = 0;
   // Implicit integrator: which error component limited accepted steps (translation,
   // rotation, gap) and why steps were rejected (same three, stage overlap, contact event).
   std::array<std::int64_t, 3> limited_by{};
@@ -114,6 +122,8 @@ struct DemReport {
 
 // Hydrodynamic parameters of the DEM (internal units) from the run configuration.
 hydro::HydroParams dem_hydro_params(const RunConfig& cfg);
+// The same with the method constants of the settings (iterative solves).
+hydro::HydroParams dem_hydro_params(const RunConfig& cfg, const DemSettings& s);
 
 // E20: gammadot t_s = (|z0_j| - (R_i + R_j)) / |y0_j| + 4 pi n_rot.
 double encounter_duration(const Event& ev, double n_rot);

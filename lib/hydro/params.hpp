@@ -36,6 +36,17 @@ struct HydroParams {
   // refresh_fraction * |r_ij|. 0 = rebuild at every set_positions (exact SD).
   // Lubrication is always current.
   double refresh_fraction = 0.0;
+  // Mobility solves (solve_free) of a system of at least iterative_min_particles
+  // spheres by conjugate gradients, preconditioned with the Cholesky factor of the last
+  // configuration that was factored, turned by the best-fit rotation since [choice]:
+  // converged when the preconditioned residual is below iterative_rtol times the
+  // solution, else factored afresh after iterative_max_iterations. An iteration (one
+  // dense product, two triangular solves) costs O(N^2) against the factorization's
+  // O(N^3); measured 6-7 iterations per solve in the DEM, a loss at N ~ 50 and 1.13-1.19x
+  // per encounter at N ~ 100-140 (docs/hydro.md "Iterative mobility solves"). 0 = never.
+  int iterative_min_particles = 80;
+  int iterative_max_iterations = 8;
+  double iterative_rtol = 1e-10;
   // Stresslets [choice of the caller]: false skips the stresslet-strain near-field
   // blocks (R_SE) and the stresslet output of the solvers (Motion::stresslet is then
   // empty and stresslets() is an error). The DEM needs only velocities; this makes the

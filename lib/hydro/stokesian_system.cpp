@@ -444,10 +444,61 @@ const StokesianSystem::Factor& StokesianSystem::factor() const {
     }
     R_llt_.llt.reset();
     R_llt_.llt.emplace(R_fac_);
+    x_fac_ = x_;
     if (R_llt_.llt->info() != Eigen::Success) fail(ErrorKind::Numerical, "hydro: R_FU is not positive definite");
     llt_valid_ = true;
   }
   return *R_llt_.llt;
+}
+
+// R_FU x = b by conjugate gradients, preconditioned with the Cholesky factor kept from
+// the last factorization (an earlier configuration), turned onto this one by the best-fit
+// rotation: R_FU of a rigidly turned configuration is D R_FU D^T (D = Q on every
+// 3-vector), so the preconditioner D P^-1 D^T leaves only what deformed. Only for
+// systems of at least HydroParams::iterative_min_particles. Converged when the
+// preconditioned residual (about the error, for a preconditioner close to R_FU) is below
+// iterative_rtol times the solution; returns false, leaving *x unset, when there is no
+// such factor or it has not converged within iterative_max_iterations (the caller then
+// factors afresh, and that factor preconditions the next solves).
+bool StokesianSystem::preconditioned_solve(const Eigen::VectorXd& b, Eigen::VectorXd* x) const {
+  if (p_.iterative_min_particles <= 0 || n_ < p_.iterative_min_particles) return false;
+  if (llt_valid_ || !R_llt_.llt || R_fac_.rows() != 6 * n_ || x_fac_.size() != x_.size()) return false;
+  const Factor& L = *R_llt_.llt;
+  const Eigen::MatrixXd& R = R_FU();
+  const Eigen::Matrix3d Q = best_rotation(x_fac_, x_);
+  const Eigen::Index m = b.size() / 3;
+  Eigen::VectorXd w(b.size());
+  auto precondition = [&](const Eigen::VectorXd& v, Eigen::VectorXd& out) {
+    for (Eigen::Index k = 0; k < m; ++k) w.segment<3>(3 * k).noalias() = Q.transpose() * v.segment<3>(3 * k);
+    L.solveInPlace(w);
+    for (Eigen::Index k = 0; k < m; ++k) out.segment<3>(3 * k).noalias() = Q * w.segment<3>(3 * k);
+  };
+  Eigen::VectorXd xk(b.size()), r(b.size()), z(b.size()), q(b.size());
+  precondition(b, xk);
+  r = b;
+  r.noalias() -= R * xk;
+  precondition(r, z);
+  Eigen::VectorXd d = z;
+  double rz = r.dot(z);
+  for (int it = 1; it <= p_.iterative_max_iterations; ++it) {
+    q.noalias() = R * d;
+    const double alpha = rz / d.dot(q);
+    xk += alpha * d;
+    r -= alpha * q;
+    precondition(r, z);
+    ++stats_.iterative_iterations;
+    if (!(z.allFinite() && xk.allFinite())) break;
+    if (z.norm() <= p_.iterative_rtol * xk.norm()) {
+      *x = std::move(xk);
+      ++stats_.iterative_solves;
+      return true;
+    }
+    const double rz_new = r.dot(z);
+    d = z + (rz_new / rz) * d;
+    rz = rz_new;
+  }
+  ++stats_.iterative_fallbacks;
+  return false;
 }
 
 Eigen::Matrix3d StokesianSystem::shear_gradient(double gammadot) {
@@ -578,7 +629,9 @@ Motion StokesianSystem::solve_free(const Eigen::VectorXd& F_T, const Eigen::Matr
   if (F_T.size() != 6 * n_) fail(ErrorKind::Input, "hydro: force/torque vector must have 6N entries");
   if (!F_T.allFinite()) fail(ErrorKind::Numerical, "hydro: non-finite forces or torques");
   // E18: R_FU (U - u_inf) = F^coll + R_FE : E_inf.
-  const Eigen::VectorXd dU = factor().solve(F_T + R_FE_E(G));
+  const Eigen::VectorXd b = F_T + R_FE_E(G);
+  Eigen::VectorXd dU;
+  if (!preconditioned_solve(b, &dU)) dU = factor().solve(b);
   Motion m;
   m.U_Omega = dU + undisturbed(G);
   m.stresslet = stresslets_from_relative(dU, G);

@@ -46,6 +46,9 @@ struct ReuseStats {
   long far_field_reuses = 0;     // set_positions calls that kept the far field
   long far_field_rotations = 0;  // reuses that turned it by the best-fit rotation
   double last_max_change = 0;    // max_ij |r_ij - Q r_ij(ref)| / |r_ij(ref)| at the last call
+  // Mobility solves by preconditioned conjugate gradients (HydroParams::iterative_*):
+  // converged ones, their iterations, and those that fell back to a fresh factorization.
+  long iterative_solves = 0, iterative_iterations = 0, iterative_fallbacks = 0;
 };
 
 class StokesianSystem {
@@ -221,6 +224,8 @@ class StokesianSystem {
   std::vector<LubPair> lub_;
   using Factor = Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>>;
   const Factor& factor() const;  // Cholesky of R_FU, computed on demand
+  bool preconditioned_solve(const Eigen::VectorXd& b, Eigen::VectorXd* x) const;
+  mutable std::vector<Eigen::Vector3d> x_fac_;  // positions of the last factorization
   mutable Eigen::MatrixXd R_FU_;
   mutable bool rfu_valid_ = false;
   // Storage of the Cholesky factor (lower triangle; the strict upper one is scratch) and
@@ -244,7 +249,7 @@ class StokesianSystem {
   mutable Eigen::VectorXd rfe_far_;
   mutable Vec5 rfe_e_ = Vec5::Zero();
   mutable bool rfe_valid_ = false;
-  ReuseStats stats_;
+  mutable ReuseStats stats_;  // mutable: the solves count their iterations
 };
 
 }  // namespace shearagg::hydro

@@ -5,7 +5,7 @@
 //                             [far_field_refresh=config] [far_field_coupling=config]
 //                             [yield_tol_factor] [run_in_tol_factor] [FLAGS]   ("-": the default;
 //                             FLAGS: comma-separated development flags, reference_cases.hpp
-//                             apply_dev_flags: follow, lag, nolag)
+//                             apply_dev_flags: follow, lag, nolag, pcg, nopcg)
 // Placement: E7 offset (0.2, 0.35) R_ij, 5 R_ij upstream; orientation as stored.
 // fraction < 1 simulates that fraction of the E20 duration and extrapolates linearly
 // (marked ~). Prints one Markdown row; the diagnostics go to stderr.
@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
     if (argc > 9 && std::string(argv[9]) != "-") s.run_in_tol_factor = std::atof(argv[9]);
     if (argc > 10) {
       std::optional<bool> lag;
-      testing::apply_dev_flags(argv[10], s.stage_far_field_follow, lag);
+      testing::apply_dev_flags(argv[10], s.stage_far_field_follow, lag, s.iterative_min_particles);
       if (lag) s.spring_lag_correction = *lag;
     }
     Aggregate mono;

@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
       if (argc > 7 && std::string(argv[7]) != "-") o.coupling = argv[7];
       o.yield_tol_factor = arg_or(argc, argv, 8, -1);
       o.run_in_tol_factor = arg_or(argc, argv, 9, -1);
-      if (argc > 10) apply_dev_flags(argv[10], o.stage_far_field_follow, o.spring_lag_correction);
+      if (argc > 10) apply_dev_flags(argv[10], o.stage_far_field_follow, o.spring_lag_correction, o.iterative_min_particles);
       std::printf(
           "| case | N | stored steps | steps (rejected) | wall (s) | same graph | bonds | max final \\|dx\\| (a) | "
           "notes |\n");

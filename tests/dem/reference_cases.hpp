@@ -175,13 +175,16 @@ struct RunOverrides {
   double yield_tol_factor = -1;             // DemSettings::yield_tol_factor; < 0: the default
   double run_in_tol_factor = -1;            // DemSettings::run_in_tol_factor; < 0: the default
   bool stage_far_field_follow = false;      // DemSettings::stage_far_field_follow (development)
+  int iterative_min_particles = -1;         // DemSettings::iterative_min_particles; -1: the default
   std::optional<bool> spring_lag_correction;  // DemSettings::spring_lag_correction; unset: the default
 };
 
 // Development flags of the benches, comma-separated: "follow"
 // (DemSettings::stage_far_field_follow), "lag" / "nolag" (DemSettings::spring_lag_correction
-// on / off); "-" or empty: none.
-inline void apply_dev_flags(const std::string& flags, bool& follow, std::optional<bool>& lag) {
+// on / off), "pcg" / "nopcg" (DemSettings::iterative_min_particles 1 / 0: the stage-point
+// mobility solves iterative at every size / never); "-" or empty: none.
+inline void apply_dev_flags(const std::string& flags, bool& follow, std::optional<bool>& lag,
+                            int& iterative_min_particles) {
   std::size_t pos = 0;
   while (pos <= flags.size()) {
     const std::size_t end = std::min(flags.find(',', pos), flags.size());
@@ -189,6 +192,8 @@ inline void apply_dev_flags(const std::string& flags, bool& follow, std::optiona
     if (f == "follow") follow = true;
     else if (f == "lag") lag = true;
     else if (f == "nolag") lag = false;
+    else if (f == "pcg") iterative_min_particles = 1;
+    else if (f == "nopcg") iterative_min_particles = 0;
     else if (!f.empty() && f != "-") throw std::runtime_error("unknown development flag '" + f + "'");
     pos = end + 1;
   }
@@ -204,6 +209,7 @@ inline StoredResult run_case(const ReferenceCase& c, const RunOverrides& o, dem:
   if (o.tol > 0) s.tol = o.tol;
   if (o.yield_tol_factor > 0) s.yield_tol_factor = o.yield_tol_factor;
   s.stage_far_field_follow = o.stage_far_field_follow;
+  if (o.iterative_min_particles >= 0) s.iterative_min_particles = o.iterative_min_particles;
   if (o.spring_lag_correction) s.spring_lag_correction = *o.spring_lag_correction;
   if (o.run_in_tol_factor > 0) s.run_in_tol_factor = o.run_in_tol_factor;
   auto sys = make_system(c.xi, c.xj, cfg.springs_enabled());

@@ -58,3 +58,28 @@ TEST(DemGolden, TheComparisonCanFail) {
   std::printf("tol 1e-4 against the stored tol 1e-5 result: max |dx| %.2e a\n", d);
   EXPECT_GT(d, 10 * kGoldenBound);
 }
+
+TEST(DemGolden, IterativeMobilitySolvesReproduceTheStoredEncounters) {
+  // The stage-point mobility solves by preconditioned conjugate gradients
+  // (DemSettings::iterative_min_particles, the default only from 80 particles) switched
+  // on at every size: the golden encounters (2-10 particles, solved by factorization
+  // when stored) are reproduced within the same bound. Measured 2026-12-21: the same
+  // step counts, and on the yardstick the same steps and deviations to three digits
+  // except the chaotic whole A encounters (docs/hydro.md "Iterative mobility solves").
+  long solves = 0;
+  for (const auto& path : golden_files()) {
+    const StoredResult ref = read_stored(path);
+    RunOverrides o;
+    o.iterative_min_particles = 1;
+    dem::DemReport rep;
+    const StoredResult r = run_case(ref.input, o, &rep);
+    solves += rep.iterative_solves;
+    const double d = max_deviation(r.x, ref.x);
+    std::printf("%-28s steps %lld (stored %lld), iterative solves %ld (fallbacks %ld), max |dx| %.2e a\n",
+                ref.input.name.c_str(), static_cast<long long>(r.steps), static_cast<long long>(ref.steps),
+                rep.iterative_solves, rep.iterative_fallbacks, d);
+    EXPECT_EQ(r.bonds, ref.bonds) << ref.input.name << ": bonded graph moved";
+    EXPECT_LT(d, kGoldenBound) << ref.input.name << ": final positions moved";
+  }
+  EXPECT_GT(solves, 0) << "the iterative solves were not used";
+}

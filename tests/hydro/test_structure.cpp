@@ -379,3 +379,61 @@ TEST(Structure, ReuseErrorBoundedByFraction) {
   EXPECT_LT(worst, p.refresh_fraction);
   EXPECT_GT(worst, 0.0);
 }
+
+// Mobility solves by conjugate gradients preconditioned with the factor of an earlier
+// configuration turned by the best-fit rotation (HydroParams::iterative_*). After a
+// rigid motion plus a small deformation of a 30-sphere cluster with near-contact pairs
+// the solve is iterative and equals a fresh factorization's to 1e-8 relative (the
+// stopping rule is 1e-10 on the preconditioned residual, about the relative error for a
+// preconditioner close to R_FU; 1e-8 leaves room for the conditioning of R_FU). After a
+// large deformation it falls back to a factorization, which is exact to round-off. Below
+// iterative_min_particles it is never used.
+TEST(Structure, IterativeSolvesEqualTheFactorization) {
+  HydroParams p;
+  p.refresh_fraction = 0.01;
+  p.iterative_min_particles = 30;
+  StokesianSystem sys(p);
+  auto x = random_cluster(30, 11);
+  Eigen::VectorXd F = Eigen::VectorXd::Zero(180);
+  F[3] = 1.0;
+  F[6 * 17 + 1] = -2.0;
+  F[6 * 29 + 2] = 0.5;
+  sys.set_positions(x);
+  sys.solve_free(F, 1.0);  // factors: the preconditioner of the next solves
+  EXPECT_EQ(sys.reuse_stats().iterative_solves, 0);
+  const auto rel = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return (a - b).norm() / b.norm(); };
+  const Eigen::Matrix3d Q = Eigen::AngleAxisd(0.02, V3(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g(0, 1e-4);
+  for (auto& v : x) v = Q * v + V3(0.01, 0, -0.02) + V3(g(rng), g(rng), g(rng));
+  sys.set_positions(x);
+  // The same system factored: a copy starts without a factor (FactorSlot), so it solves
+  // by factorization with the same R_FU (the far field as the reuse rule left it).
+  StokesianSystem fresh = sys;
+  const Motion a = sys.solve_free(F, 1.0), b = fresh.solve_free(F, 1.0);
+  EXPECT_EQ(sys.reuse_stats().iterative_solves, 1);
+  EXPECT_EQ(fresh.reuse_stats().iterative_solves, 0);  // it factored
+  EXPECT_EQ(fresh.reuse_stats().iterative_fallbacks, 0);
+  EXPECT_LT(rel(a.U_Omega, b.U_Omega), 1e-8);
+  std::printf("iterative solve: %ld iterations, relative difference %.1e\n", sys.reuse_stats().iterative_iterations,
+              rel(a.U_Omega, b.U_Omega));
+  // A large deformation (one sphere moved by 0.5 a, half the pairs' near field changed):
+  // fall back or converge, and equal either way.
+  x[7] += V3(0.5, 0.3, 0);
+  x[21] += V3(-0.4, 0, 0.5);
+  for (auto& v : x) v = Q * v;
+  sys.set_positions(x);
+  StokesianSystem fresh2 = sys;
+  const Motion c = sys.solve_free(F, 1.0), d = fresh2.solve_free(F, 1.0);
+  EXPECT_EQ(sys.reuse_stats().iterative_solves + sys.reuse_stats().iterative_fallbacks, 2);
+  EXPECT_LT(rel(c.U_Omega, d.U_Omega), 1e-8);
+  // Below the size switch: always the factorization.
+  p.iterative_min_particles = 31;
+  StokesianSystem small(p);
+  small.set_positions(x);
+  small.solve_free(F, 1.0);
+  for (auto& v : x) v = Q * v;
+  small.set_positions(x);
+  small.solve_free(F, 1.0);
+  EXPECT_EQ(small.reuse_stats().iterative_solves + small.reuse_stats().iterative_fallbacks, 0);
+}
