@@ -56,7 +56,8 @@ RigidBodyHydro::RigidBodyHydro(HydroParams params) : p_(params) {
     fail(ErrorKind::Config, "hydro: invalid HydroParams for rigid bodies");
 }
 
-void RigidBodyHydro::set_bodies(const std::vector<std::vector<int>>& groups, const std::vector<Vec3>& x) {
+void RigidBodyHydro::set_bodies(const std::vector<std::vector<int>>& groups, const std::vector<Vec3>& x,
+                                bool free_spins) {
   n_ = static_cast<int>(x.size());
   if (groups.empty() || n_ == 0) fail(ErrorKind::Input, "hydro: rigid bodies need at least one body");
   body_of_.assign(static_cast<size_t>(n_), -1);
@@ -95,6 +96,22 @@ void RigidBodyHydro::set_bodies(const std::vector<std::vector<int>>& groups, con
     }
   n0_ = static_cast<int>(groups_[0].size());
   nr_ = static_cast<int>(rest_.size());
+  // The unknowns, body by body: its 6 rigid velocities, then (free spins, a body of more
+  // than one particle) the spin of each of its particles.
+  free_spins_ = free_spins;
+  off_.assign(static_cast<size_t>(G), 0);
+  spin_col_.assign(static_cast<size_t>(n_), -1);
+  m_ = 0;
+  for (int g = 0; g < G; ++g) {
+    off_[g] = m_;
+    m_ += 6;
+    if (free_spins_ && groups_[g].size() > 1)
+      for (int k : groups_[g]) {
+        spin_col_[k] = m_;
+        m_ += 3;
+      }
+  }
+  m0_ = G > 1 ? off_[1] : m_;
 
   // Body 0 in its frame: far field inverted once, products precomputed.
   std::vector<Vec3> y0;
@@ -104,9 +121,11 @@ void RigidBodyHydro::set_bodies(const std::vector<std::vector<int>>& groups, con
   if (llt.info() != Eigen::Success)
     fail(ErrorKind::Numerical, "hydro: far-field grand mobility of a rigid body is not positive definite");
   ++inversions_;
-  MatX Sig0(11 * n0_, 6), C0(11 * n0_, 5);
+  MatX Sig0 = MatX::Zero(11 * n0_, m0_), C0(11 * n0_, 5);
   for (int i = 0; i < n0_; ++i) {
-    Sig0.block<11, 6>(11 * i, 0) = sigma_block(y0[i]);
+    const int k = groups_[0][i];
+    Sig0.block<11, 6>(11 * i, 0) = body_block(k, y0[i]);
+    if (spin_col_[k] >= 0) Sig0.block<3, 3>(11 * i + 3, spin_col_[k]).setIdentity();
     C0.block<11, 5>(11 * i, 0) = strain_block(y0[i]);
   }
   if (G > 1) {
@@ -130,25 +149,60 @@ void RigidBodyHydro::set_bodies(const std::vector<std::vector<int>>& groups, con
       near00_.push_back(np);
     }
   // Their Sigma-weighted sums, with body-0 coordinates = xi and one body.
-  MatX A = MatX::Zero(6 * G, 6 * G), B = MatX::Zero(6 * G, 5);
+  MatX A = MatX::Zero(m_, m_), B = MatX::Zero(m_, 5);
   y_ = xi_;
   Yc_.assign(static_cast<size_t>(G), Vec3::Zero());
   for (const auto& np : near00_) add_near_pair(np, y_, A, B);
-  A00_ += A.topLeftCorner<6, 6>();
-  B00_ += B.topRows<6>();
+  A00_ += A.topLeftCorner(m0_, m0_);
+  B00_ += B.topRows(m0_);
+}
+
+Eigen::Matrix<double, 11, 6> RigidBodyHydro::body_block(int k, const Vec3& r) const {
+  Eigen::Matrix<double, 11, 6> s = sigma_block(r);
+  if (spin_col_[k] >= 0) s.block<3, 3>(3, 3).setZero();  // its spin is its own unknown
+  return s;
 }
 
 void RigidBodyHydro::add_near_pair(const NearPair& p, const std::vector<Vec3>& y, MatX& A, MatX& B) const {
   const int ga = body_of_[p.a], gb = body_of_[p.b];
-  const auto Sa = sigma_block(y[p.a] - Yc_[ga]), Sb = sigma_block(y[p.b] - Yc_[gb]);
+  const auto Sa = body_block(p.a, y[p.a] - Yc_[ga]), Sb = body_block(p.b, y[p.b] - Yc_[gb]);
   const auto Ca = strain_block(y[p.a] - Yc_[ga]), Cb = strain_block(y[p.b] - Yc_[gb]);
   const Eigen::Matrix<double, 6, 11> SaT = Sa.transpose(), SbT = Sb.transpose();
-  A.block<6, 6>(6 * ga, 6 * ga) += SaT * p.aa * Sa;
-  A.block<6, 6>(6 * ga, 6 * gb) += SaT * p.ab * Sb;
-  A.block<6, 6>(6 * gb, 6 * ga) += SbT * p.ab.transpose() * Sa;
-  A.block<6, 6>(6 * gb, 6 * gb) += SbT * p.bb * Sb;
-  B.block<6, 5>(6 * ga, 0) += SaT * (p.aa * Ca + p.ab * Cb);
-  B.block<6, 5>(6 * gb, 0) += SbT * (p.ab.transpose() * Ca + p.bb * Cb);
+  const int ca = off_[ga], cb = off_[gb];
+  A.block<6, 6>(ca, ca) += SaT * p.aa * Sa;
+  A.block<6, 6>(ca, cb) += SaT * p.ab * Sb;
+  A.block<6, 6>(cb, ca) += SbT * p.ab.transpose() * Sa;
+  A.block<6, 6>(cb, cb) += SbT * p.bb * Sb;
+  B.block<6, 5>(ca, 0) += SaT * (p.aa * Ca + p.ab * Cb);
+  B.block<6, 5>(cb, 0) += SbT * (p.ab.transpose() * Ca + p.bb * Cb);
+  // Free spins: the Omega rows (3..5) of each particle take their own 3 columns.
+  const int sa = spin_col_[p.a], sb = spin_col_[p.b];
+  if (sa < 0 && sb < 0) return;
+  // Row blocks of the pair's resistance seen by a spin: rows 3..5 of aa, ab (a's) and of
+  // ab^T, bb (b's); a spin's velocity enters through columns 3..5.
+  const Block11 ba = p.ab.transpose();
+  const Eigen::Matrix<double, 3, 11> Ra_a = p.aa.middleRows<3>(3), Ra_b = p.ab.middleRows<3>(3);
+  const Eigen::Matrix<double, 3, 11> Rb_a = ba.middleRows<3>(3), Rb_b = p.bb.middleRows<3>(3);
+  if (sa >= 0) {
+    A.block<3, 3>(sa, sa) += Ra_a.middleCols<3>(3);
+    A.block<3, 6>(sa, ca) += Ra_a * Sa;
+    A.block<3, 6>(sa, cb) += Ra_b * Sb;
+    A.block<6, 3>(ca, sa) += SaT * p.aa.middleCols<3>(3);
+    A.block<6, 3>(cb, sa) += SbT * ba.middleCols<3>(3);
+    B.block<3, 5>(sa, 0) += Ra_a * Ca + Ra_b * Cb;
+    if (sb >= 0) {
+      A.block<3, 3>(sa, sb) += Ra_b.middleCols<3>(3);
+      A.block<3, 3>(sb, sa) += Rb_a.middleCols<3>(3);
+    }
+  }
+  if (sb >= 0) {
+    A.block<3, 3>(sb, sb) += Rb_b.middleCols<3>(3);
+    A.block<3, 6>(sb, ca) += Rb_a * Sa;
+    A.block<3, 6>(sb, cb) += Rb_b * Sb;
+    A.block<6, 3>(ca, sb) += SaT * p.ab.middleCols<3>(3);
+    A.block<6, 3>(cb, sb) += SbT * p.bb.middleCols<3>(3);
+    B.block<3, 5>(sb, 0) += Rb_a * Ca + Rb_b * Cb;
+  }
 }
 
 std::vector<Vec3> RigidBodyHydro::positions(const std::vector<Vec3>& X, const std::vector<Mat3>& Q) const {
@@ -180,9 +234,9 @@ void RigidBodyHydro::evaluate(const std::vector<Vec3>& X, const std::vector<Mat3
   E0_ = Q0T * E * Q0_;
   e0_ = to_basis(E0_);
 
-  MatX Ab = MatX::Zero(6 * G, 6 * G), Bb = MatX::Zero(6 * G, 5);
-  Ab.topLeftCorner<6, 6>() = A00_;
-  Bb.topRows<6>() = B00_;
+  MatX Ab = MatX::Zero(m_, m_), Bb = MatX::Zero(m_, 5);
+  Ab.topLeftCorner(m0_, m0_) = A00_;
+  Bb.topRows(m0_) = B00_;
   near_.clear();
   if (G > 1) {
     const double a = p_.radius, mu = p_.viscosity;
@@ -198,18 +252,19 @@ void RigidBodyHydro::evaluate(const std::vector<Vec3>& X, const std::vector<Mat3
     if (S_llt_.info() != Eigen::Success)
       fail(ErrorKind::Numerical, "hydro: Schur complement of the rigid-body far field is not positive definite");
     // W = [M_R0 M_00^-1 Sigma~ - Sigma~_R | M_R0 M_00^-1 C_0 - C_R].
-    MatX W = MatX::Zero(11 * nr_, 6 * G + 5);
-    W.leftCols(6).noalias() = M0R_.transpose() * K0T_;
+    MatX W = MatX::Zero(11 * nr_, m_ + 5);
+    W.leftCols(m0_).noalias() = M0R_.transpose() * K0T_;
     W.rightCols(5).noalias() = M0R_.transpose() * Y0_;
     for (int l = 0; l < nr_; ++l) {
       const int k = rest_[l], g = body_of_[k];
       const Vec3 r = y_[k] - Yc_[g];
-      W.block<11, 6>(11 * l, 6 * g) -= sigma_block(r);
-      W.block<11, 5>(11 * l, 6 * G) -= strain_block(r);
+      W.block<11, 6>(11 * l, off_[g]) -= body_block(k, r);
+      if (spin_col_[k] >= 0) W.block<3, 3>(11 * l + 3, spin_col_[k]) -= Mat3::Identity();
+      W.block<11, 5>(11 * l, m_) -= strain_block(r);
     }
     const MatX SW = S_llt_.solve(W);
-    const MatX WtSW = W.leftCols(6 * G).transpose() * SW;
-    Ab += WtSW.leftCols(6 * G);
+    const MatX WtSW = W.leftCols(m_).transpose() * SW;
+    Ab += WtSW.leftCols(m_);
     Bb += WtSW.rightCols(5);
     // Near field of pairs with a particle outside body 0.
     const double reach = 2.0 * a + p_.lubrication_range * a;
@@ -236,31 +291,33 @@ void RigidBodyHydro::evaluate(const std::vector<Vec3>& X, const std::vector<Mat3
     for (const auto& np : near_) add_near_pair(np, y_, Ab, Bb);
   }
   // To the lab frame: every 3-vector of the body ordering turns with Q_0.
-  A.resize(6 * G, 6 * G);
-  b.resize(6 * G);
+  A.resize(m_, m_);
+  b.resize(m_);
   const VecX bb = -Bb * e0_;
-  for (int i = 0; i < 2 * G; ++i) {
+  for (int i = 0; i < m_ / 3; ++i) {
     b.segment<3>(3 * i) = Q0_ * bb.segment<3>(3 * i);
-    for (int j = 0; j < 2 * G; ++j) A.block<3, 3>(3 * i, 3 * j) = Q0_ * Ab.block<3, 3>(3 * i, 3 * j) * Q0T;
+    for (int j = 0; j < m_ / 3; ++j) A.block<3, 3>(3 * i, 3 * j) = Q0_ * Ab.block<3, 3>(3 * i, 3 * j) * Q0T;
   }
 }
 
 VecX RigidBodyHydro::particle_loads(const VecX& dV) const {
   const int G = bodies();
-  SHEARAGG_CHECK(dV.size() == 6 * G, "rigid velocity size");
+  SHEARAGG_CHECK(dV.size() == m_, "rigid velocity size");
   const Mat3 Q0T = Q0_.transpose();
-  VecX dVb(6 * G);
-  for (int i = 0; i < 2 * G; ++i) dVb.segment<3>(3 * i) = Q0T * dV.segment<3>(3 * i);
+  VecX dVb(m_);
+  for (int i = 0; i < m_ / 3; ++i) dVb.segment<3>(3 * i) = Q0T * dV.segment<3>(3 * i);
   // v = Sigma dV + c in body-0 coordinates.
   VecX v(11 * n_);
   for (int k = 0; k < n_; ++k) {
     const int g = body_of_[k];
     const Vec3 r = y_[k] - Yc_[g];
-    v.segment<11>(11 * k) = sigma_block(r) * dVb.segment<6>(6 * g) + strain_block(r) * e0_;
+    v.segment<11>(11 * k) = body_block(k, r) * dVb.segment<6>(off_[g]) + strain_block(r) * e0_;
+    if (spin_col_[k] >= 0) v.segment<3>(11 * k + 3) += dVb.segment<3>(spin_col_[k]);
   }
+  (void)G;
   // Far field: M^-1 v by the block formula (M_00^-1 v_0 from the precomputed products).
   VecX out = VecX::Zero(11 * n_);
-  const VecX m0 = K0T_ * dVb.head<6>() + Y0_ * e0_;
+  const VecX m0 = K0T_ * dVb.head(m0_) + Y0_ * e0_;
   VecX s;
   if (G > 1) {
     VecX vr(11 * nr_);

@@ -40,7 +40,20 @@ class RigidBodyHydro {
   // reference points the centroids. Body 0 must be (one of) the largest. Error(Input)
   // for an invalid partition, Error(Numerical) if the far field of body 0 is not
   // positive definite.
-  void set_bodies(const std::vector<std::vector<int>>& groups, const std::vector<Eigen::Vector3d>& x);
+  // free_spins: every sphere of a body of more than one particle spins freely (its own 3
+  // unknowns, torque-free up to the colloidal torques) while the centres move with the
+  // body: a rigid network of centres, the model of a population-A aggregate without
+  // floppy modes (its contacts carry no tangential or rolling load; docs/dem.md "A rigid
+  // network with free spins"). Without, the spheres turn with their body.
+  void set_bodies(const std::vector<std::vector<int>>& groups, const std::vector<Eigen::Vector3d>& x,
+                  bool free_spins = false);
+  // Number of unknowns (the size of A and b): per body its 6 velocities [V_g, Omega_g],
+  // followed, with free spins and more than one particle, by the spin of each of its
+  // particles (in the order of the body's list), relative to omega_inf.
+  int unknowns() const { return m_; }
+  // Column of particle k's spin (-1: it turns with its body).
+  int spin_column(int k) const { return spin_col_[static_cast<size_t>(k)]; }
+  int body_column(int g) const { return off_[static_cast<size_t>(g)]; }
 
   int bodies() const { return static_cast<int>(groups_.size()); }
   // Centroid of body g at set_bodies.
@@ -54,14 +67,14 @@ class RigidBodyHydro {
   std::vector<Eigen::Vector3d> positions(const std::vector<Eigen::Vector3d>& X,
                                          const std::vector<Eigen::Matrix3d>& Q) const;
 
-  // Rigid-body resistance A (6G x 6G, lab frame, ordering [V_0, Omega_0, V_1, ...]) and
-  // shear drive b (6G) for the poses and the simple shear of rate gammadot
+  // Rigid-body resistance A (unknowns() square, lab frame, ordering above; 6G x 6G with
+  // [V_0, Omega_0, V_1, ...] without free spins) and shear drive b for the poses and the simple shear of rate gammadot
   // (u_inf = gammadot y e_z). Caches what particle_loads needs.
   void evaluate(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Matrix3d>& Q, double gammadot,
                 Eigen::MatrixXd& A, Eigen::VectorXd& b);
 
   // Hydrodynamic force and torque on every particle (6N, lab frame) at the last
-  // evaluate's configuration when the bodies move with dV (6G, relative to the
+  // evaluate's configuration when the bodies move with dV (unknowns(), relative to the
   // undisturbed flow as above): F^H = -[R (Sigma dV + c)]_FT.
   Eigen::VectorXd particle_loads(const Eigen::VectorXd& dV) const;
 
@@ -73,6 +86,12 @@ class RigidBodyHydro {
   // Sigma^T-weighted product helpers in body-0 coordinates.
   void add_near_pair(const NearPair& p, const std::vector<Eigen::Vector3d>& y, Eigen::MatrixXd& A,
                      Eigen::MatrixXd& B) const;
+  // Sigma_k's body columns (11 x 6) for particle k at offset r; with a free spin its Omega
+  // rows are zero (the spin has its own columns, the identity in those rows).
+  Eigen::Matrix<double, 11, 6> body_block(int k, const Eigen::Vector3d& r) const;
+  bool free_spins_ = false;
+  std::vector<int> off_, spin_col_;
+  int m_ = 0, m0_ = 0;  // unknowns in all, of body 0
 
   HydroParams p_;
   std::vector<std::vector<int>> groups_;
@@ -84,10 +103,10 @@ class RigidBodyHydro {
   long inversions_ = 0;
   // Body 0, in its body frame (constant).
   Eigen::MatrixXd Minv00_;           // (11 N_0)^2, only when there are other bodies
-  Eigen::MatrixXd K0T_;              // M_00^-1 Sigma_0 (11 N_0 x 6)
+  Eigen::MatrixXd K0T_;              // M_00^-1 Sigma_0 (11 N_0 x m_0)
   Eigen::MatrixXd Y0_;               // M_00^-1 C_q, q = 0..4 (11 N_0 x 5): c_0 = sum_q e_q C_q
-  Eigen::Matrix<double, 6, 6> A00_;  // Sigma_0^T (M_00^-1 + L_00) Sigma_0
-  Eigen::Matrix<double, 6, 5> B00_;  // Sigma_0^T (M_00^-1 + L_00) C_q
+  Eigen::MatrixXd A00_;  // Sigma_0^T (M_00^-1 + L_00) Sigma_0 (m_0 x m_0)
+  Eigen::MatrixXd B00_;  // Sigma_0^T (M_00^-1 + L_00) C_q (m_0 x 5)
   std::vector<NearPair> near00_;     // near-field pairs inside body 0 (body frame)
   // Cache of the last evaluate (body-0 coordinates).
   Eigen::Matrix3d Q0_ = Eigen::Matrix3d::Identity();

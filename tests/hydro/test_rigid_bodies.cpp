@@ -138,6 +138,77 @@ TEST(RigidBodies, AgreeWithTheDenseRigidSolveAfterArbitraryRigidMotions) {
   }
 }
 
+// Free spins (a rigid network of centres whose spheres spin freely, set_bodies(...,
+// true)): the resistance A and the shear drive b against the same projection formed
+// densely from StokesianSystem with the far field rebuilt at the lab positions,
+// Sigma^T R_FU Sigma and Sigma^T (R_FE : E - R_FU w) (w = -E_inf r on the centres, the
+// strain part of the undisturbed flow); algebraically identical, so round-off. Also:
+// the spin unknowns of particle loads are torque-free (each sphere's hydrodynamic torque
+// balances its colloidal one), and A is symmetric positive definite.
+TEST(RigidBodies, FreeSpinsAgreeWithTheDenseProjection) {
+  for (int n1 : {1, 3}) {
+    const BodySetup s = two_bodies(n1, 1.7);
+    RigidBodyHydro rb(params());
+    rb.set_bodies(s.groups, s.x, true);
+    const int N = static_cast<int>(s.x.size());
+    const int m = rb.unknowns();
+    ASSERT_EQ(m, 12 + 3 * 12 + (n1 > 1 ? 3 * n1 : 0));
+    const Mat3 Qg = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+    const Mat3 Q1 = Eigen::AngleAxisd(-0.1, Vec3(0, 1, -1).normalized()).toRotationMatrix();
+    const Vec3 c = rb.initial_centroid(0), t(0.3, -0.2, 0.5);
+    const std::vector<Mat3> Q = {Qg, Qg * Q1};
+    const std::vector<Vec3> X = {c + t, Qg * (rb.initial_centroid(1) + Vec3(-0.1, 0, 0) - c) + c + t};
+    const auto x = rb.positions(X, Q);
+    Eigen::MatrixXd A;
+    Eigen::VectorXd b;
+    rb.evaluate(X, Q, 1.0, A, b);
+    // The dense projection.
+    StokesianSystem sys(params());
+    sys.set_positions(x);
+    const Eigen::MatrixXd& R = sys.R_FU();
+    Eigen::MatrixXd Sig = Eigen::MatrixXd::Zero(6 * N, m);
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(6 * N);
+    Mat3 E = Mat3::Zero();
+    E(1, 2) = E(2, 1) = 0.5;
+    for (int k = 0; k < N; ++k) {
+      const int g = k < 12 ? 0 : 1;
+      const Vec3 r = x[k] - X[g];
+      Mat3 cr;
+      cr << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
+      Sig.block<3, 3>(6 * k, rb.body_column(g)).setIdentity();
+      Sig.block<3, 3>(6 * k, rb.body_column(g) + 3) = -cr;
+      const int sc = rb.spin_column(k);
+      if (sc >= 0)
+        Sig.block<3, 3>(6 * k + 3, sc).setIdentity();
+      else
+        Sig.block<3, 3>(6 * k + 3, rb.body_column(g) + 3).setIdentity();
+      w.segment<3>(6 * k) = -E * r;
+    }
+    const Eigen::MatrixXd Ad = Sig.transpose() * R * Sig;
+    const Eigen::VectorXd bd = Sig.transpose() * (sys.R_FE_E(1.0) - R * w);
+    EXPECT_LT((A - Ad).norm(), 1e-9 * Ad.norm()) << "n1 = " << n1;
+    EXPECT_LT((b - bd).norm(), 1e-9 * bd.norm()) << "n1 = " << n1;
+    EXPECT_LT((A - A.transpose()).norm(), 1e-10 * A.norm());
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A).eigenvalues().minCoeff(), 0.0);
+    // Forces only (no colloidal torques): the spheres of the network are torque-free.
+    Eigen::VectorXd F = Eigen::VectorXd::Zero(6 * N);
+    for (int k = 0; k < N; ++k) F.segment<3>(6 * k) = Vec3(std::sin(1.0 + k), std::cos(2.0 * k), 0.3);
+    const Eigen::VectorXd dV = A.ldlt().solve(Sig.transpose() * F + b);
+    const Eigen::VectorXd fh = rb.particle_loads(dV);
+    for (int k = 0; k < N; ++k) {
+      if (rb.spin_column(k) >= 0) {
+        EXPECT_LT(fh.segment<3>(6 * k + 3).norm(), 1e-9 * fh.norm()) << "particle " << k;
+      }
+    }
+  }
+  // Without free spins the unknowns are the bodies' 6 each.
+  const BodySetup s = two_bodies(3, 1.7);
+  RigidBodyHydro locked(params());
+  locked.set_bodies(s.groups, s.x);
+  EXPECT_EQ(locked.unknowns(), 12);
+  EXPECT_EQ(locked.spin_column(0), -1);
+}
+
 TEST(RigidBodies, ParticleLoadsMatchTheGrandResistance) {
   // Per-particle hydrodynamic loads of a rigid motion: -R_FU (U - u_inf) + R_FE : E from
   // the dense grand resistance.
