@@ -10,7 +10,10 @@
 // every sphere of the network with the network's rotation (a rigid body, as the
 // rigid-cluster integrator does for population B).
 //
-//   bench_rigid_network STORED.json H free|locked [far_field_refresh]
+//   bench_rigid_network STORED.json H free|locked|free-body [far_field_refresh]
+//
+// free-body: free spins through hydro::RigidBodyHydro (the network's far field inverted
+// once in its frame, the partner coupled exactly at every evaluation), the fast form.
 //
 // Prints the steps, evaluations and the largest distance of a final position from the
 // stored one (docs/dem.md "A rigid network with free spins"). No contact can form or
@@ -21,6 +24,7 @@
 
 #include "contact/force_field.hpp"
 #include "dem/stokesian_dem.hpp"
+#include "hydro/rigid_bodies.hpp"
 #include "hydro/stokesian_system.hpp"
 #include "reference_cases.hpp"
 using namespace shearagg;
@@ -42,11 +46,12 @@ int main(int argc, char** argv) {
   const auto ref = testing::read_stored(argv[1]);
   const double h = std::atof(argv[2]);
   const std::string spins = argv[3];
-  if (!(h > 0) || (spins != "free" && spins != "locked")) {
-    std::fprintf(stderr, "%s: H must be > 0 and the spins free or locked\n", argv[0]);
+  if (!(h > 0) || (spins != "free" && spins != "locked" && spins != "free-body")) {
+    std::fprintf(stderr, "%s: H must be > 0 and the spins free, locked or free-body\n", argv[0]);
     return 2;
   }
-  const bool free_spins = spins == "free";
+  const bool free_spins = spins != "locked";
+  const bool body_frame = spins == "free-body";  // hydro::RigidBodyHydro with free spins
   const double refresh = argc > 4 ? std::atof(argv[4]) : 0.0;
   const RunConfig cfg = testing::dem_config(ref.input.population);
   auto sys = testing::make_system(ref.input.xi, ref.input.xj, cfg.springs_enabled());
@@ -78,7 +83,47 @@ int main(int argc, char** argv) {
   const int nq = 6 + (free_spins ? 3 * N0 : 0) + 6 * Nf;
   long evals = 0;
   // The network's centroid velocity V and angular velocity Omega, the partner's particle velocities U.
+  // free-body: the network's far field and internal near field in its own frame, the
+  // partner's particles coupled through the Schur complement (hydro::RigidBodyHydro).
+  hydro::RigidBodyHydro rbh(hp);
+  std::vector<std::vector<int>> groups(1);
+  for (int k = 0; k < N0; ++k) groups[0].push_back(k);
+  for (int l = 0; l < Nf; ++l) groups.push_back({N0 + l});
+  if (body_frame) rbh.set_bodies(groups, sys.x, true);
+  auto rhs_body = [&](const State& st, Vec3& V, Vec3& Om, std::vector<Vec3>& U) {
+    const auto x = positions(st);
+    ++evals;
+    std::vector<Vec3> Xs = {st.X};
+    std::vector<Eigen::Matrix3d> Qs = {st.q.toRotationMatrix()};
+    for (int l = 0; l < Nf; ++l) {
+      Xs.push_back(st.free[l]);
+      Qs.push_back(Eigen::Matrix3d::Identity());
+    }
+    MatX A;
+    VecX b;
+    rbh.evaluate(Xs, Qs, 1.0, A, b);
+    VecX f;
+    ff.evaluate(x, cs, f);
+    VecX Fq = VecX::Zero(rbh.unknowns());
+    for (int k = 0; k < N; ++k) {
+      const int g = k < N0 ? 0 : 1 + (k - N0);
+      const int c = rbh.body_column(g);
+      Fq.segment<3>(c) += f.segment<3>(6 * k);
+      Fq.segment<3>(c + 3) += (x[k] - Xs[g]).cross(Vec3(f.segment<3>(6 * k)));
+      const int sc = rbh.spin_column(k);
+      if (sc >= 0)
+        Fq.segment<3>(sc) += f.segment<3>(6 * k + 3);
+      else
+        Fq.segment<3>(c + 3) += f.segment<3>(6 * k + 3);
+    }
+    const VecX q = A.llt().solve(Fq + b);
+    V = q.segment<3>(0) + G * st.X;
+    Om = q.segment<3>(3) + om_inf;
+    U.resize(Nf);
+    for (int l = 0; l < Nf; ++l) U[l] = q.segment<3>(rbh.body_column(1 + l)) + G * st.free[l];
+  };
   auto rhs = [&](const State& st, Vec3& V, Vec3& Om, std::vector<Vec3>& U) {
+    if (body_frame) return rhs_body(st, V, Om, U);
     const auto x = positions(st);
     hs.set_positions(x);
     ++evals;
@@ -147,5 +192,5 @@ int main(int argc, char** argv) {
     if (k >= N0) worst_free = std::max(worst_free, d);
   }
   std::printf("%s h %g spins %s: %d steps, %ld evaluations, max |dx| %.3e a (free partner %.3e a)\n",
-              ref.input.name.c_str(), h, free_spins ? "free" : "locked", steps, evals, worst, worst_free);
+              ref.input.name.c_str(), h, spins.c_str(), steps, evals, worst, worst_free);
 }
