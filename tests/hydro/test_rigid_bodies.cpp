@@ -81,6 +81,16 @@ Eigen::VectorXd dense_body_velocities(const BodySetup& s, const std::vector<Vec3
   return v;
 }
 
+// Poses of two_bodies' pair: turned and moved as a whole, body 1 also turned about its
+// own centroid and brought closer (gaps stay positive: checked where used).
+void moved_poses(const RigidBodyHydro& rb, std::vector<Vec3>* X, std::vector<Mat3>* Q) {
+  const Mat3 Qg = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  const Mat3 Q1 = Eigen::AngleAxisd(-0.1, Vec3(0, 1, -1).normalized()).toRotationMatrix();
+  const Vec3 c = rb.initial_centroid(0), t(0.3, -0.2, 0.5);
+  *Q = {Qg, Qg * Q1};
+  *X = {c + t, Qg * (rb.initial_centroid(1) + Vec3(-0.1, 0, 0) - c) + c + t};
+}
+
 }  // namespace
 
 TEST(RigidBodies, AgreeWithTheDenseRigidSolveAfterArbitraryRigidMotions) {
@@ -88,13 +98,9 @@ TEST(RigidBodies, AgreeWithTheDenseRigidSolveAfterArbitraryRigidMotions) {
     const BodySetup s = two_bodies(n1, 1.7);
     RigidBodyHydro rb(params());
     rb.set_bodies(s.groups, s.x);
-    // Poses: the pair turned and moved as a whole, body 1 also turned about its own
-    // centroid and brought closer (gaps stay positive: checked).
-    const Mat3 Qg = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
-    const Mat3 Q1 = Eigen::AngleAxisd(-0.1, Vec3(0, 1, -1).normalized()).toRotationMatrix();
-    const Vec3 c = rb.initial_centroid(0), t(0.3, -0.2, 0.5);
-    const std::vector<Mat3> Q = {Qg, Qg * Q1};
-    const std::vector<Vec3> X = {c + t, Qg * (rb.initial_centroid(1) + Vec3(-0.1, 0, 0) - c) + c + t};
+    std::vector<Mat3> Q;
+    std::vector<Vec3> X;
+    moved_poses(rb, &X, &Q);
     {
       const auto xx = rb.positions(X, Q);
       for (size_t i = 0; i < xx.size(); ++i)
@@ -153,11 +159,9 @@ TEST(RigidBodies, FreeSpinsAgreeWithTheDenseProjection) {
     const int N = static_cast<int>(s.x.size());
     const int m = rb.unknowns();
     ASSERT_EQ(m, 12 + 3 * 12 + (n1 > 1 ? 3 * n1 : 0));
-    const Mat3 Qg = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
-    const Mat3 Q1 = Eigen::AngleAxisd(-0.1, Vec3(0, 1, -1).normalized()).toRotationMatrix();
-    const Vec3 c = rb.initial_centroid(0), t(0.3, -0.2, 0.5);
-    const std::vector<Mat3> Q = {Qg, Qg * Q1};
-    const std::vector<Vec3> X = {c + t, Qg * (rb.initial_centroid(1) + Vec3(-0.1, 0, 0) - c) + c + t};
+    std::vector<Mat3> Q;
+    std::vector<Vec3> X;
+    moved_poses(rb, &X, &Q);
     const auto x = rb.positions(X, Q);
     Eigen::MatrixXd A;
     Eigen::VectorXd b;
