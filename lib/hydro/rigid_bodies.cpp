@@ -314,7 +314,6 @@ VecX RigidBodyHydro::particle_loads(const VecX& dV) const {
     v.segment<11>(11 * k) = body_block(k, r) * dVb.segment<6>(off_[g]) + strain_block(r) * e0_;
     if (spin_col_[k] >= 0) v.segment<3>(11 * k + 3) += dVb.segment<3>(spin_col_[k]);
   }
-  (void)G;
   // Far field: M^-1 v by the block formula (M_00^-1 v_0 from the precomputed products).
   VecX out = VecX::Zero(11 * n_);
   const VecX m0 = K0T_ * dVb.head(m0_) + Y0_ * e0_;

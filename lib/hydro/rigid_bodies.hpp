@@ -67,9 +67,10 @@ class RigidBodyHydro {
   std::vector<Eigen::Vector3d> positions(const std::vector<Eigen::Vector3d>& X,
                                          const std::vector<Eigen::Matrix3d>& Q) const;
 
-  // Rigid-body resistance A (unknowns() square, lab frame, ordering above; 6G x 6G with
-  // [V_0, Omega_0, V_1, ...] without free spins) and shear drive b for the poses and the simple shear of rate gammadot
-  // (u_inf = gammadot y e_z). Caches what particle_loads needs.
+  // Rigid-body resistance A (unknowns() square, lab frame, the ordering above: 6G x 6G,
+  // [V_0, Omega_0, V_1, ...], without free spins) and shear drive b for the poses and the
+  // simple shear of rate gammadot (u_inf = gammadot y e_z). Caches what particle_loads
+  // needs.
   void evaluate(const std::vector<Eigen::Vector3d>& X, const std::vector<Eigen::Matrix3d>& Q, double gammadot,
                 Eigen::MatrixXd& A, Eigen::VectorXd& b);
 
