@@ -38,7 +38,7 @@ struct State {
   std::vector<Vec3> free;
 };
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   if (argc < 4) {
     std::fprintf(stderr, "usage: %s STORED.json H free|locked [far_field_refresh]\n", argv[0]);
     return 2;
@@ -165,6 +165,28 @@ int main(int argc, char** argv) {
     for (int l = 0; l < Nf; ++l) o.free[l] += dt * U[l];
     return o;
   };
+  // Floppy modes of the network: 3 N0 - 6 minus the rank of its rigidity matrix (one row
+  // n_ab^T (x_b) - n_ab^T (x_a) per bond). The model assumes none.
+  int floppy = 0;
+  {
+    std::vector<std::pair<int, int>> bonds;
+    for (const auto& c : cs.pairs())
+      if (c.a < N0 && c.b < N0) bonds.emplace_back(c.a, c.b);
+    MatX Mr = MatX::Zero(static_cast<Eigen::Index>(bonds.size()), 3 * N0);
+    for (size_t r = 0; r < bonds.size(); ++r) {
+      const auto [a, b] = bonds[r];
+      const Vec3 n = (sys.x[b] - sys.x[a]).normalized();
+      Mr.block<1, 3>(static_cast<Eigen::Index>(r), 3 * b) = n.transpose();
+      Mr.block<1, 3>(static_cast<Eigen::Index>(r), 3 * a) = -n.transpose();
+    }
+    if (N0 >= 3 && !bonds.empty()) {
+      Eigen::ColPivHouseholderQR<MatX> qr(Mr);
+      qr.setThreshold(1e-8);
+      floppy = 3 * N0 - 6 - static_cast<int>(qr.rank());
+    }
+  }
+  std::printf("%s: network of %d particles, %d floppy modes\n", ref.input.name.c_str(), N0, floppy);
+  std::fflush(stdout);
   const double T = ref.input.duration;
   double t = 0;
   int steps = 0;
@@ -191,6 +213,20 @@ int main(int argc, char** argv) {
     worst = std::max(worst, d);
     if (k >= N0) worst_free = std::max(worst_free, d);
   }
-  std::printf("%s h %g spins %s: %d steps, %ld evaluations, max |dx| %.3e a (free partner %.3e a)\n",
-              ref.input.name.c_str(), h, spins.c_str(), steps, evals, worst, worst_free);
+  std::printf(
+      "%s (%d particles, %d floppy modes) h %g spins %s: %d steps, %ld evaluations, max |dx| %.3e a "
+      "(free partner %.3e a)\n",
+      ref.input.name.c_str(), N0, floppy, h, spins.c_str(), steps, evals, worst, worst_free);
+  return 0;
+}
+
+int main(int argc, char** argv) {
+  // The model forms no contacts: a partner that reaches one ends the run with the force
+  // field's error (overlap without contact), reported here.
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_rigid_network: %s\n", e.what());
+    return 5;
+  }
 }
