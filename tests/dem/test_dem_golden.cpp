@@ -63,9 +63,10 @@ TEST(DemGolden, IterativeMobilitySolvesReproduceTheStoredEncounters) {
   // The stage-point mobility solves by preconditioned conjugate gradients
   // (DemSettings::iterative_min_particles, the default only from 80 particles) switched
   // on at every size: the golden encounters (2-10 particles, solved by factorization
-  // when stored) are reproduced within the same bound. Measured 2026-12-21: the same
-  // step counts, and on the yardstick the same steps and deviations to three digits
-  // except the chaotic whole A encounters (docs/hydro.md "Iterative mobility solves").
+  // when stored) are reproduced within the same bound. Measured 2026-12-21: 1e-11 to
+  // 2e-5 a, the same step counts except monomer-dimer-B (1251 against 1253); on the
+  // yardstick the same steps and deviations to three digits except the chaotic whole A
+  // encounters (docs/hydro.md "Iterative mobility solves").
   long solves = 0;
   for (const auto& path : golden_files()) {
     const StoredResult ref = read_stored(path);
