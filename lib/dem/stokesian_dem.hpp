@@ -68,7 +68,7 @@ struct DemSettings {
   // encounters of at least this many particles (hydro::HydroParams::iterative_min_particles;
   // not a configuration value: a method constant, measured in docs/hydro.md "Iterative
   // mobility solves"); 0 = always factor.
-  int iterative_min_particles = 80;
+  int iterative_min_particles = hydro::HydroParams{}.iterative_min_particles;  // 80
   // DemIntegrator::Rigid: a body takes the shape of its quasi-static deformation
   // when that exceeds this somewhere (units of a; docs/dem.md "Rigid clusters").
   double rigid_reshape_tol = 0.005;

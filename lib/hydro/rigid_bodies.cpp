@@ -98,14 +98,13 @@ void RigidBodyHydro::set_bodies(const std::vector<std::vector<int>>& groups, con
   nr_ = static_cast<int>(rest_.size());
   // The unknowns, body by body: its 6 rigid velocities, then (free spins, a body of more
   // than one particle) the spin of each of its particles.
-  free_spins_ = free_spins;
   off_.assign(static_cast<size_t>(G), 0);
   spin_col_.assign(static_cast<size_t>(n_), -1);
   m_ = 0;
   for (int g = 0; g < G; ++g) {
     off_[g] = m_;
     m_ += 6;
-    if (free_spins_ && groups_[g].size() > 1)
+    if (free_spins && groups_[g].size() > 1)
       for (int k : groups_[g]) {
         spin_col_[k] = m_;
         m_ += 3;

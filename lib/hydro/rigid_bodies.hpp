@@ -90,7 +90,6 @@ class RigidBodyHydro {
   // Sigma_k's body columns (11 x 6) for particle k at offset r; with a free spin its Omega
   // rows are zero (the spin has its own columns, the identity in those rows).
   Eigen::Matrix<double, 11, 6> body_block(int k, const Eigen::Vector3d& r) const;
-  bool free_spins_ = false;
   std::vector<int> off_, spin_col_;
   int m_ = 0, m0_ = 0;  // unknowns in all, of body 0
 
