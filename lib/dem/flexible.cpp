@@ -98,7 +98,8 @@ std::unique_ptr<FlexibleIntegrator> make_flexible_integrator(DemIntegrator integ
   fail(ErrorKind::Usage, std::string("'") + setting_name(integrator) + "' is not a flexible integrator");
 }
 
-DemReport run_flexible(FlexibleState& st, FlexibleIntegrator& integrator, double duration) {
+DemReport run_flexible(FlexibleState& st, FlexibleIntegrator& integrator, double duration,
+                       const std::function<bool(const FlexibleState&)>& stop) {
   const auto wall0 = Clock::now();
   auto last_progress = wall0;
   double h = integrator.first_step();
@@ -117,6 +118,7 @@ DemReport run_flexible(FlexibleState& st, FlexibleIntegrator& integrator, double
       }
       if (st.traj && st.rep.steps != steps_before && st.rep.steps % std::max(1, st.s.trajectory_stride) == 0)
         st.write_frame();
+      if (stop && st.rep.steps != steps_before && stop(st)) break;
     }
   } catch (const Error& e) {
     // Failures detected inside lib/hydro or lib/contact get the same diagnostic dump.

@@ -10,6 +10,7 @@
 // The rigid-cluster integrator (rigid_clusters.hpp) hands over to these.
 // Internal units (core/units.hpp); gammadot = 1.
 #pragma once
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -85,8 +86,10 @@ class FlexibleIntegrator {
 // flexible integrator (simulate() drives it).
 std::unique_ptr<FlexibleIntegrator> make_flexible_integrator(DemIntegrator integrator, FlexibleState& st);
 
-// Advances st to t = duration with the integrator; the report of the run.
-DemReport run_flexible(FlexibleState& st, FlexibleIntegrator& integrator, double duration);
+// Advances st to t = duration with the integrator, or until `stop` (if given), asked
+// after every accepted step, returns true; the report of the run.
+DemReport run_flexible(FlexibleState& st, FlexibleIntegrator& integrator, double duration,
+                       const std::function<bool(const FlexibleState&)>& stop = {});
 
 // Undisturbed flow u = gammadot y e_z, omega = gammadot/2 e_x (docs/model.md section 1),
 // gammadot = 1, as a generalized velocity (6N).

@@ -57,6 +57,53 @@ std::vector<std::vector<int>> components(int n, const contact::ContactSet& cs) {
   return g;
 }
 
+// All centres of `group` on one line (within 1e-9 a of the line through the first and the
+// farthest from it).
+bool collinear(const std::vector<Vec3>& x, const std::vector<int>& group) {
+  if (group.size() < 3) return true;
+  const Vec3 o = x[group.front()];
+  Vec3 far = o;
+  for (int k : group)
+    if ((x[k] - o).squaredNorm() > (far - o).squaredNorm()) far = x[k];
+  const Vec3 e = (far - o).normalized();
+  for (int k : group)
+    if ((x[k] - o).cross(e).norm() > 1e-9) return false;
+  return true;
+}
+
+}  // namespace
+
+int floppy_modes(const std::vector<Vec3>& x, const std::vector<int>& group, const contact::ContactSet& cs) {
+  const int P = static_cast<int>(group.size());
+  if (P < 2) return 0;
+  std::vector<int> local(x.size(), -1);
+  for (int i = 0; i < P; ++i) local[static_cast<size_t>(group[static_cast<size_t>(i)])] = i;
+  std::vector<std::pair<int, int>> bars;
+  for (const auto& c : cs.pairs())
+    if (local[static_cast<size_t>(c.a)] >= 0 && local[static_cast<size_t>(c.b)] >= 0)
+      bars.emplace_back(local[static_cast<size_t>(c.a)], local[static_cast<size_t>(c.b)]);
+  // Rigidity matrix: one row per bar, n_ab^T in the columns of b and -n_ab^T in those of a
+  // (the rate of change of the bar's length). Its null space is the framework's
+  // infinitesimal motions: the rigid ones (6; 5 on a line) and the floppy modes.
+  const int rigid = collinear(x, group) ? 5 : 6;
+  if (bars.empty()) return 3 * P - rigid;
+  MatX M = MatX::Zero(static_cast<Eigen::Index>(bars.size()), 3 * P);
+  for (size_t r = 0; r < bars.size(); ++r) {
+    const auto [a, b] = bars[r];
+    const Vec3 n = (x[group[static_cast<size_t>(b)]] - x[group[static_cast<size_t>(a)]]).normalized();
+    M.block<1, 3>(static_cast<Eigen::Index>(r), 3 * b) = n.transpose();
+    M.block<1, 3>(static_cast<Eigen::Index>(r), 3 * a) = -n.transpose();
+  }
+  // Rank with a relative pivot threshold of 1e-8: a framework within ~1e-8 of a floppy
+  // one counts as floppy (its elastic deformation under load would be ~1e8 times that of
+  // a well-braced one; the load monitor would hand it over anyway).
+  Eigen::ColPivHouseholderQR<MatX> qr(M);
+  qr.setThreshold(1e-8);
+  return 3 * P - rigid - static_cast<int>(qr.rank());
+}
+
+namespace {
+
 class RigidEngine {
  public:
   RigidEngine(EncounterSystem& sys, const RunConfig& cfg, const DemSettings& s, TrajectoryWriter* traj, double t0)
@@ -68,11 +115,9 @@ class RigidEngine {
         ff_(model_),
         hydro_(dem_hydro_params(cfg)),
         traj_(traj),
-        n_(sys.size()) {
-    if (!model_.springs)
-      fail(ErrorKind::Usage,
-           "dem.integrator 'rigid' treats bonded clusters as rigid bodies, which needs population "
-           "B's springs (population A's contacts roll and slide freely): use 'implicit'");
+        n_(sys.size()),
+        network_(!model_.springs),
+        network_gap_(s.rigid_network_gap) {
     contact::add_bonds(contacts_, sys.bonds, 0, model_);
     event_tol_ = s_.event_tol > 0 ? s_.event_tol : 0.1 * model_.z0;
     set_bodies(sys.x);
@@ -80,6 +125,16 @@ class RigidEngine {
 
   RigidRun run(double duration) {
     RigidRun out;
+    if (!handover_.empty()) {  // population A: the rigid description does not hold at the start
+      rep_.simulated_time = t_;
+      rep_.rigid_used = true;
+      rep_.rigid_handovers = 1;
+      rep_.rigid_handover_reason = handover_;
+      out.stopped_at = t_;
+      out.reason = handover_;
+      out.report = rep_;
+      return out;
+    }
     double h = 1e-2;
     frame(sys_.x);
     // The rigid description must hold from the start (a resumed or pre-loaded cluster).
@@ -98,9 +153,9 @@ class RigidEngine {
     // The state handed back: the rigid poses plus the quasi-static elastic deformation
     // of the last monitor evaluation (what the flexible bonds would show under the
     // current loads), springs turned with it.
-    const auto xr = positions();
+    const auto xr = stopped_x_.empty() ? positions() : stopped_x_;
     auto x = xr;
-    contact::ContactSet lab = lab_contacts();
+    contact::ContactSet lab = stopped_x_.empty() ? lab_contacts() : contacts_;
     if (def_x_.size() == x.size()) {
       for (int k = 0; k < n_; ++k) x[k] += def_x_[k];
       bool ok = true;
@@ -133,22 +188,64 @@ class RigidEngine {
   // ---------------------------------------------------------------- bodies
   void set_bodies(const std::vector<Vec3>& x) {
     groups_ = components(n_, contacts_);
-    hydro_.set_bodies(groups_, x);
     body_of_.assign(static_cast<size_t>(n_), 0);
     for (size_t g = 0; g < groups_.size(); ++g)
       for (int k : groups_[g]) body_of_[k] = static_cast<int>(g);
     const int G = static_cast<int>(groups_.size());
+    // Pairs of particles of different bodies: the only colloidal forces that move bodies.
+    cross_.clear();
+    for (int a = 0; a < n_; ++a)
+      for (int b = a + 1; b < n_; ++b)
+        if (body_of_[a] != body_of_[b]) cross_.emplace_back(a, b);
+    if (network_) {
+      // Population A: every body must be a rigid framework of centres, and no pair of
+      // different bodies within the hand-over gap; checked before the far field is inverted.
+      axis_.assign(static_cast<size_t>(G), Vec3::Zero());
+      if (static_cast<int>(groups_[0].size()) < s_.rigid_network_min_particles) {
+        handover_ = "the largest cluster has fewer than " + std::to_string(s_.rigid_network_min_particles) +
+                    " particles";
+        stopped_x_ = x;
+        return;
+      }
+      for (int g = 0; g < G; ++g) {
+        const int f = floppy_modes(x, groups_[g], contacts_);
+        if (f > 0) {
+          handover_ = "a cluster of " + std::to_string(groups_[g].size()) + " particles has " + std::to_string(f) +
+                      " floppy mode" + (f > 1 ? "s" : "");
+          stopped_x_ = x;
+          return;
+        }
+        if (groups_[g].size() > 1 && collinear(x, groups_[g]))
+          axis_[g] = (x[groups_[g].back()] - x[groups_[g].front()]).normalized();
+      }
+      if (!network_gaps_ok(x)) {
+        stopped_x_ = x;
+        return;
+      }
+    }
+    hydro_.set_bodies(groups_, x, network_);
     y_.resize(7 * G);
     for (int g = 0; g < G; ++g) {
       y_.segment<3>(7 * g) = hydro_.initial_centroid(g);
       y_.segment<4>(7 * g + 3) << 1, 0, 0, 0;  // w, x, y, z
     }
     k1_valid_ = false;
-    // Pairs of particles of different bodies: the only colloidal forces that move bodies.
-    cross_.clear();
-    for (int a = 0; a < n_; ++a)
-      for (int b = a + 1; b < n_; ++b)
-        if (body_of_[a] != body_of_[b]) cross_.emplace_back(a, b);
+  }
+
+  // Population A: false (and the hand-over reason set) when a pair of different bodies is
+  // within network_gap_, where the approach is left to the flexible integrator.
+  bool network_gaps_ok(const std::vector<Vec3>& x) {
+    for (const auto& [a, b] : cross_) {
+      const double g = (x[b] - x[a]).norm() - 2.0;
+      if (g < network_gap_) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "particles %d and %d of different clusters within %.3g a (gap %.3g a)", a, b,
+                      network_gap_, g);
+        handover_ = buf;
+        return false;
+      }
+    }
+    return true;
   }
 
   static Quat quat(const VecX& y, int g) {
@@ -214,21 +311,32 @@ class RigidEngine {
     poses(y, X, Q);
     const std::vector<Vec3> x = hydro_.positions(X, Q);
     const int G = static_cast<int>(groups_.size());
-    VecX Fc = VecX::Zero(6 * G);
+    VecX Fc = VecX::Zero(hydro_.unknowns());
     for (const auto& [a, b] : cross_) {
       const Vec3 d = x[b] - x[a];
       const double r = d.norm(), gap = r - 2.0;
       if (gap <= -0.5 * model_.z0) return false;
       const Vec3 f = ff_.central_force(gap, false).force * (d / r);  // on b; positive = repulsion
-      const int ga = body_of_[a], gb = body_of_[b];
-      Fc.segment<3>(6 * gb) += f;
-      Fc.segment<3>(6 * gb + 3) += (x[b] - X[gb]).cross(f);
-      Fc.segment<3>(6 * ga) -= f;
-      Fc.segment<3>(6 * ga + 3) -= (x[a] - X[ga]).cross(f);
+      const int ca = hydro_.body_column(body_of_[a]), cb = hydro_.body_column(body_of_[b]);
+      Fc.segment<3>(cb) += f;
+      Fc.segment<3>(cb + 3) += (x[b] - X[body_of_[b]]).cross(f);
+      Fc.segment<3>(ca) -= f;
+      Fc.segment<3>(ca + 3) -= (x[a] - X[body_of_[a]]).cross(f);
     }
     MatX A;
     VecX b;
     hydro_.evaluate(X, Q, 1.0, A, b);
+    // A body of collinear centres with free spins (a population-A dimer) does not move
+    // when it turns about its axis: that column of A is zero, and so is its right-hand
+    // side (no lever about the axis). n n^T in that block makes A definite and sets the
+    // axial turn to zero, the rest of the solution unchanged.
+    if (network_)
+      for (int g = 0; g < G; ++g)
+        if (axis_[g].squaredNorm() > 0) {
+          const int c = hydro_.body_column(g) + 3;
+          const Vec3 nax = Q[g] * axis_[g];
+          A.block<3, 3>(c, c) += A.block<3, 3>(c, c).trace() * nax * nax.transpose();
+        }
     const Eigen::LLT<MatX> llt(A);
     if (llt.info() != Eigen::Success)
       fail(ErrorKind::Numerical, "rigid clusters: body resistance not positive definite");
@@ -237,8 +345,9 @@ class RigidEngine {
     if (keep) dV_last_ = dV;
     dy.resize(7 * G);
     for (int g = 0; g < G; ++g) {
-      const Vec3 V = dV.segment<3>(6 * g) + Vec3(0, 0, X[g].y());  // u_inf = gammadot y e_z, gammadot = 1
-      const Vec3 W = dV.segment<3>(6 * g + 3) + Vec3(0.5, 0, 0);   // omega_inf = gammadot/2 e_x
+      const int c = hydro_.body_column(g);
+      const Vec3 V = dV.segment<3>(c) + Vec3(0, 0, X[g].y());  // u_inf = gammadot y e_z, gammadot = 1
+      const Vec3 W = dV.segment<3>(c + 3) + Vec3(0.5, 0, 0);   // omega_inf = gammadot/2 e_x
       dy.segment<3>(7 * g) = V;
       // dq/dt = (1/2) (0, W) * q (W in the lab frame).
       const Eigen::Vector4d q = y.segment<4>(7 * g + 3);
@@ -301,9 +410,9 @@ class RigidEngine {
     ++rep_.steps;
     ++rep_.limited_by[0];
     const bool merged = form_contacts(x1);
-    if (!merged) {
+    if (!merged && (!network_ || network_gaps_ok(x1))) {
       monitor(x1);
-      if (handover_.empty()) reshape_if_needed();
+      if (handover_.empty() && !network_) reshape_if_needed();
     }
     const double grow_max = after_reject_ ? 1.0 : 5.0;
     after_reject_ = false;
@@ -330,8 +439,8 @@ class RigidEngine {
       contact::ContactPair c;
       c.a = a;
       c.b = b;
-      c.has_springs = true;
-      c.spring = contact::spring_at_creation((x[b] - x[a]).normalized());
+      c.has_springs = model_.springs;
+      if (c.has_springs) c.spring = contact::spring_at_creation((x[b] - x[a]).normalized());
       contacts_.insert(c);
       rep_.min_gap_seen = std::min(rep_.min_gap_seen, (x[b] - x[a]).norm() - 2.0);
     }
@@ -373,6 +482,7 @@ class RigidEngine {
   // body). The first particle of each body is held (it takes the rigid modes). Springs
   // and gaps are then evaluated at x + delta.
   void monitor(const std::vector<Vec3>& x) {
+    if (network_) return monitor_network(x);
     const contact::ContactSet cs = lab_contacts();
     if (cs.empty()) return;
     VecX fc;
@@ -503,9 +613,138 @@ class RigidEngine {
     }
   }
 
+  // Population A (docs/dem.md "A rigid network with free spins"): the normal forces that
+  // the bonds of each rigid framework carry under the loads of the rigid motion. With K
+  // the bonds' normal stiffness (and the negative stiffness of van der Waals pairs inside
+  // a body), K delta = f gives the elastic deformation delta under the particle loads f
+  // (hydrodynamic + colloidal; balanced on every body, so six pinned components per body,
+  // a statically determinate support, carry no reaction and only fix the rigid modes).
+  // The bond forces at x + delta are F(h) + F'(h) dh; a bond in tension beyond
+  // kYieldFraction of the JKR pull-off force F_adh, a bond leaving the linear range, an
+  // unbonded pair of one body reaching contact or a K that is not positive definite
+  // (restructuring) ends the rigid description.
+  void monitor_network(const std::vector<Vec3>& x) {
+    VecX fc;
+    contact::Jacobian J;
+    ff_.evaluate(x, contacts_, fc, &J);
+    const VecX f = fc + hydro_.particle_loads(dV_last_);
+    std::vector<int> dof(static_cast<size_t>(n_), -1);
+    int m = 0;
+    for (const auto& grp : groups_)
+      if (grp.size() > 1)
+        for (int k : grp) {
+          dof[k] = m;
+          m += 3;
+        }
+    if (m == 0) return;
+    std::vector<Eigen::Triplet<double>> t;
+    auto add_pair = [&](int a, int b, const Mat3& k) {
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+          if (k(i, j) == 0) continue;
+          t.emplace_back(dof[a] + i, dof[a] + j, k(i, j));
+          t.emplace_back(dof[b] + i, dof[b] + j, k(i, j));
+          t.emplace_back(dof[a] + i, dof[b] + j, -k(i, j));
+          t.emplace_back(dof[b] + i, dof[a] + j, -k(i, j));
+        }
+    };
+    struct Bar {
+      int a, b;
+      double gap, force, slope;
+      Vec3 n;
+    };
+    std::vector<Bar> bars;
+    double kscale = 0;
+    for (const auto& c : contacts_.pairs()) {  // K = -dF/dx = -F'(h) n n^T
+      const Vec3 d = x[c.b] - x[c.a];
+      const double r = d.norm();
+      const auto fs = ff_.central_force(r - 2.0, true);
+      bars.push_back({c.a, c.b, r - 2.0, fs.force, fs.slope, d / r});
+      add_pair(c.a, c.b, -fs.slope * bars.back().n * bars.back().n.transpose());
+      kscale = std::max(kscale, -fs.slope);
+    }
+    for (const auto& cb : J.central)
+      if (body_of_[cb.a] == body_of_[cb.b] && !contacts_.contains(cb.a, cb.b)) add_pair(cb.a, cb.b, -cb.k);
+    if (!(kscale > 0)) {
+      handover_ = "a bond has no normal stiffness (at the pull-off gap)";
+      return;
+    }
+    // Six pinned components per body (five on a line): all of its first particle, the
+    // two across the line to the particle farthest from it, and the one off the plane
+    // of the three.
+    for (const auto& grp : groups_) {
+      if (grp.size() < 2) continue;
+      const int p0 = grp[0];
+      int p1 = grp[1];
+      for (int k : grp)
+        if ((x[k] - x[p0]).squaredNorm() > (x[p1] - x[p0]).squaredNorm()) p1 = k;
+      const Vec3 e = (x[p1] - x[p0]).normalized();
+      int p2 = -1;
+      double off = 1e-6;
+      for (int k : grp) {
+        const double o = (x[k] - x[p0]).cross(e).norm();
+        if (o > off) {
+          off = o;
+          p2 = k;
+        }
+      }
+      const Vec3 u = e.unitOrthogonal(), v = e.cross(u);
+      Mat3 pin1 = u * u.transpose() + v * v.transpose();
+      for (int i = 0; i < 3; ++i) {
+        t.emplace_back(dof[p0] + i, dof[p0] + i, kscale);
+        for (int j = 0; j < 3; ++j) t.emplace_back(dof[p1] + i, dof[p1] + j, kscale * pin1(i, j));
+      }
+      if (p2 >= 0) {
+        const Vec3 nz = e.cross(x[p2] - x[p0]).normalized();
+        const Mat3 pin2 = nz * nz.transpose();
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) t.emplace_back(dof[p2] + i, dof[p2] + j, kscale * pin2(i, j));
+      }
+    }
+    Eigen::SparseMatrix<double> K(m, m);
+    K.setFromTriplets(t.begin(), t.end());
+    VecX rhs(m);
+    for (int k = 0; k < n_; ++k)
+      if (dof[k] >= 0) rhs.segment<3>(dof[k]) = f.segment<3>(6 * k);
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(K);
+    if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0)) {
+      handover_ = "a cluster is not stable under its loads (stiffness not positive definite)";
+      return;
+    }
+    const VecX delta = ldlt.solve(rhs);
+    auto disp = [&](int k) { return Vec3(delta.segment<3>(dof[k])); };
+    double ratio = 0;
+    for (const auto& bar : bars) {
+      const double dh = bar.n.dot(disp(bar.b) - disp(bar.a));
+      const double h1 = bar.gap + dh;
+      if (h1 < kMinBondGap || h1 > 0.5 * model_.h_po) {
+        handover_ = "the linear deformation of a bond leaves the JKR range";
+        return;
+      }
+      ratio = std::max(ratio, -(bar.force + bar.slope * dh) / model_.f_adh);
+    }
+    for (const auto& grp : groups_)
+      for (size_t i = 0; i < grp.size(); ++i)
+        for (size_t j = i + 1; j < grp.size(); ++j) {
+          const int a = grp[i], b = grp[j];
+          if ((x[b] - x[a]).norm() - 2.0 > 0.5 || contacts_.contains(std::min(a, b), std::max(a, b))) continue;
+          if (((x[b] + disp(b)) - (x[a] + disp(a))).norm() - 2.0 <= 0) {
+            handover_ = "an unbonded pair of one cluster would come into contact";
+            return;
+          }
+        }
+    max_ratio_ = std::max(max_ratio_, ratio);
+    if (ratio > kYieldFraction) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "a bond would carry %.0f%% of the JKR pull-off force", 100 * ratio);
+      handover_ = buf;
+    }
+  }
+
   void frame(const std::vector<Vec3>& x) {
     if (traj_) traj_->frame(t_, rep_.steps, x, contacts_);
   }
+
 
   // A spring within this fraction of its yield limit ends the rigid description: the
   // quasi-static estimate is evaluated once per step, and a load can grow within one
@@ -534,9 +773,43 @@ class RigidEngine {
   double event_tol_ = 0, max_ratio_ = 0;
   std::string handover_;
   DemReport rep_;
+  // Population A (no springs): bodies are rigid frameworks of centres whose spheres spin
+  // freely; axis_[g] the body-frame axis of a body of collinear centres (else zero).
+  bool network_ = false;
+  // Population A: a pair of different bodies closer than this (units of a;
+  // DemSettings::rigid_network_gap) hands the encounter over to the flexible integrator:
+  // van der Waals and lubrication make the contact run-in stiff for an explicit method,
+  // and the bond that forms leaves the merged cluster floppy.
+  double network_gap_ = 0;
+  std::vector<Vec3> axis_;
+  std::vector<Vec3> stopped_x_;  // positions at a hand-over decided in set_bodies
 };
 
 }  // namespace
+
+bool NetworkResume::operator()(double t, const std::vector<Vec3>& x, const contact::ContactSet& cs) {
+  std::vector<std::pair<int, int>> graph;
+  for (const auto& c : cs.pairs()) graph.emplace_back(c.a, c.b);
+  std::sort(graph.begin(), graph.end());
+  const int n = static_cast<int>(x.size());
+  if (!checked_ || graph != graph_) {
+    if (checked_) changed_at_ = t;
+    graph_ = graph;
+    checked_ = true;
+    const auto groups = components(n, cs);
+    rigid_ = !groups.empty() && static_cast<int>(groups[0].size()) >= min_particles_;
+    body_of_.assign(static_cast<size_t>(n), 0);
+    for (size_t g = 0; g < groups.size(); ++g) {
+      for (int k : groups[g]) body_of_[k] = static_cast<int>(g);
+      if (rigid_ && floppy_modes(x, groups[g], cs) > 0) rigid_ = false;
+    }
+  }
+  if (!rigid_ || t - changed_at_ < settle_) return false;
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b)
+      if (body_of_[a] != body_of_[b] && (x[b] - x[a]).norm() - 2.0 < gap_) return false;
+  return true;
+}
 
 RigidRun simulate_rigid(EncounterSystem& sys, double t0, double duration, const RunConfig& cfg, const DemSettings& s,
                         TrajectoryWriter* traj) {

@@ -25,8 +25,22 @@
 // encounter is handed over, at that state, to the flexible implicit integrator for a
 // window of time (simulate() in stokesian_dem.cpp), after which the rigid description
 // resumes from the new state (its bonds, possibly restructured, define the bodies).
+//
+// Population A (no springs; docs/dem.md "A rigid network with free spins"): a JKR contact
+// carries only a normal force, so a cluster cannot resist rolling or sliding but the
+// lengths of its bonds are held. A cluster whose framework of centres has no floppy
+// mode (floppy_modes() = 0) moves as a rigid network of centres with every sphere
+// spinning freely (hydro::RigidBodyHydro with free spins). The rigid description is
+// refused at the start (the flexible integrator takes over) when a cluster is floppy, the
+// largest has fewer than DemSettings::rigid_network_min_particles particles or a pair of
+// different clusters is within DemSettings::rigid_network_gap, and it ends
+// when such a pair comes within that gap or when the bonds' normal forces under the
+// loads of the rigid motion approach the JKR pull-off force.
 #pragma once
 #include <string>
+#include <vector>
+
+#include "contact/force_field.hpp"
 
 #include "core/config.hpp"
 #include "dem/encounter_system.hpp"
@@ -39,6 +53,31 @@ struct RigidRun {
   DemReport report;
   double stopped_at = -1;  // internal time of the hand-over to the flexible integrator; -1: none
   std::string reason;      // why it was handed over
+};
+
+// Floppy modes of the framework of centres of `group` (indices into x) joined by the
+// contacts of cs between them: 3P minus its rigid motions (6, or 5 for centres on a line)
+// minus the rank of its rigidity matrix. 0: every motion that keeps the bond lengths is
+// rigid (population A's clusters are then rigid networks, docs/dem.md).
+int floppy_modes(const std::vector<Vec3>& x, const std::vector<int>& group, const contact::ContactSet& cs);
+
+// Population A: whether the rigid description may take over again from the flexible
+// integrator at time t and state (positions x, contacts cs): the largest cluster has at
+// least min_particles particles, every cluster is rigid (floppy_modes = 0), the contact
+// graph has not changed for `settle` (1/gammadot), and no pair of different clusters is
+// within `gap` (units of a). The rigidity is recomputed only when the graph changes.
+class NetworkResume {
+ public:
+  NetworkResume(double gap, double settle, int min_particles)
+      : gap_(gap), settle_(settle), min_particles_(min_particles) {}
+  bool operator()(double t, const std::vector<Vec3>& x, const contact::ContactSet& cs);
+
+ private:
+  double gap_, settle_, changed_at_ = -1e300;
+  int min_particles_;
+  bool checked_ = false, rigid_ = false;
+  std::vector<std::pair<int, int>> graph_;  // the contact pairs at the last rigidity check
+  std::vector<int> body_of_;
 };
 
 // Simulates from internal time t0 to `duration` or to the hand-over; updates sys

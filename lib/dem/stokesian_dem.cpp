@@ -82,14 +82,19 @@ DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, 
     traj = std::make_unique<TrajectoryWriter>(s.trajectory_path, cfg.units(), sys.origin,
                                               std::array<std::int64_t, 2>{sys.id_i, sys.id_j});
   DemReport rep;
-  if (s.integrator == DemIntegrator::Rigid) {
+  // Population A's rigid networks, considered from rigid_network_min_particles in all.
+  const bool networks = s.integrator == DemIntegrator::Implicit && s.rigid_networks && !cfg.springs_enabled() &&
+                        sys.size() >= s.rigid_network_min_particles;
+  if (s.integrator == DemIntegrator::Rigid || networks) {
     // Rigid clusters while the yield monitor allows; a flexible window (the implicit
     // integrator) where it does not, then rigid again. A window that is followed by
     // less than kMinRigid of rigid motion doubles for the next time, so that a cluster
     // that stays near yield is not re-made rigid (one far-field inversion each) over
     // and over.
-    constexpr double kFirstWindow = 0.5, kMinRigid = 1.0;  // 1/gammadot
-    double t = 0, window = kFirstWindow;
+    // Population A's windows are only a minimum (the flexible part ends when the rigid
+    // description holds again), so they start shorter.
+    constexpr double kFirstWindow = 0.5, kFirstWindowA = 0.1, kMinRigid = 1.0;  // 1/gammadot
+    double t = 0, window = cfg.springs_enabled() ? kFirstWindow : kFirstWindowA;
     bool first = true;
     while (t < duration * (1 - 1e-14)) {
       const RigidRun rr = simulate_rigid(sys, t, duration, cfg, s, traj.get());
@@ -103,9 +108,24 @@ DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, 
       }
       first = false;
       if (rr.stopped_at < 0) break;
-      if (rr.stopped_at - t < kMinRigid && t > 0) window = std::min(2 * window, duration);
       DemSettings si = s;
       si.integrator = DemIntegrator::Implicit;
+      if (!cfg.springs_enabled()) {
+        // Population A: flexible until the rigid description holds again (NetworkResume,
+        // pairs of different clusters at twice the hand-over gap), at least `window`
+        // after the hand-over (a hand-over by load would otherwise return at once).
+        if (rr.stopped_at - t < kMinRigid && t > 0) window = std::min(2 * window, duration);
+        FlexibleState st(sys, cfg, si, traj.get(), rr.stopped_at);
+        RosenbrockW integ(st, ros2_tableau());
+        NetworkResume resume(2 * s.rigid_network_gap, s.rigid_network_settle, s.rigid_network_min_particles);
+        const double t_min = rr.stopped_at + window;
+        rep.append(run_flexible(st, integ, duration,
+                                [&](const FlexibleState& f) { return f.t >= t_min && resume(f.t, f.x, f.contacts); }));
+        rep.rigid_flexible_time += st.t - rr.stopped_at;
+        t = st.t;
+        continue;
+      }
+      if (rr.stopped_at - t < kMinRigid && t > 0) window = std::min(2 * window, duration);
       const double t_end = std::min(duration, rr.stopped_at + window);
       FlexibleState st(sys, cfg, si, traj.get(), rr.stopped_at);
       RosenbrockW integ(st, ros2_tableau());

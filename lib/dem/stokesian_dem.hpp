@@ -72,6 +72,22 @@ struct DemSettings {
   // DemIntegrator::Rigid: a body takes the shape of its quasi-static deformation
   // when that exceeds this somewhere (units of a; docs/dem.md "Rigid clusters").
   double rigid_reshape_tol = 0.005;
+  // Population A with the implicit integrator (and DemIntegrator::Rigid): rigid frameworks
+  // of centres move as rigid networks with free spins where that holds, the implicit
+  // integrator takes the rest (rigid_clusters.hpp; docs/dem.md "Rigid networks of
+  // population A"). A method constant, measured against the yardstick; false restores
+  // the flexible integrator throughout (before 2026-12-21).
+  bool rigid_networks = true;
+  // Rigid networks: a pair of different bodies closer than this
+  // (units of a) hands over to the flexible integrator (docs/dem.md "A rigid network with
+  // free spins").
+  double rigid_network_gap = 0.1;
+  // ... and the rigid description resumes no sooner than this after the last change of
+  // the contact graph (1/gammadot), so that new bonds have relaxed.
+  double rigid_network_settle = 1.0;
+  // ... and only while the largest cluster has at least this many particles (smaller
+  // encounters cost seconds with the flexible integrator).
+  int rigid_network_min_particles = 16;
   // Output and diagnostics (set by the caller, e.g. dem-encounter's options).
   bool quiet = true;
   double progress_seconds = 2.0;  // stderr progress interval (wall time)

@@ -5,8 +5,8 @@
 //                             [far_field_refresh=config] [far_field_coupling=config]
 //                             [yield_tol_factor] [run_in_tol_factor] [FLAGS]   ("-": the default;
 //                             FLAGS: comma-separated development flags, reference_cases.hpp
-//                             apply_dev_flags: follow, lag, nolag, pcg, nopcg)
-// Placement: E7 offset (0.2, 0.35) R_ij, 5 R_ij upstream; orientation as stored.
+//                             apply_dev_flags: follow, lag, nolag, pcg, nopcg, verbose, gap=X, ...) [Y]
+// Placement: E7 offset (0.2, Y = 0.35) R_ij, 5 R_ij upstream; orientation as stored.
 // fraction < 1 simulates that fraction of the E20 duration and extrapolates linearly
 // (marked ~). Prints one Markdown row; the diagnostics go to stderr.
 #include <cstdio>
@@ -46,15 +46,12 @@ int main(int argc, char** argv) {
     if (argc > 5 && std::string(argv[5]) != "-") s.tol = std::atof(argv[5]);
     if (argc > 8 && std::string(argv[8]) != "-") s.yield_tol_factor = std::atof(argv[8]);
     if (argc > 9 && std::string(argv[9]) != "-") s.run_in_tol_factor = std::atof(argv[9]);
-    if (argc > 10) {
-      std::optional<bool> lag;
-      testing::apply_dev_flags(argv[10], s.stage_far_field_follow, lag, s.iterative_min_particles);
-      if (lag) s.spring_lag_correction = *lag;
-    }
+    if (argc > 10) testing::apply_dev_flags(argv[10], s);
     Aggregate mono;
     mono.x = {Vec3::Zero()};
     const double R = outer_radius(*big) + 1.0;
-    const Vec3 off = testing::bench_offset(R);
+    Vec3 off = testing::bench_offset(R);
+    if (argc > 11 && std::string(argv[11]) != "-") off.y() = std::atof(argv[11]) * R;  // e.g. a capture
     dem::EncounterSystem sys;
     sys.id_i = big->id;
     sys.id_j = -2;

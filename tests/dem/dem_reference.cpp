@@ -2,10 +2,11 @@
 //   dem_reference golden    OUTDIR [filter]   default integrator and settings (regression)
 //   dem_reference yardstick OUTDIR [filter]   tol 1e-6, far field rebuilt at every evaluation
 //   dem_reference compare   DIR [integrator|-] [tol|-] [far_field_refresh|-] [filter] [coupling|-] [yield_tol_factor] [run_in_tol_factor]
-//   dem_reference yardstick-from-snapshot OUTDIR SNAPSHOT AGGREGATE_ID DURATION NAME
+//   dem_reference yardstick-from-snapshot OUTDIR SNAPSHOT AGGREGATE_ID DURATION NAME [Y]
 //       the yardstick of a population aggregate meeting a monomer (the bench's placement,
-//       bench_dem_population), over DURATION (1/gammadot): for cases that need a real
-//       aggregate (restructuring, yields); the stored file holds its input positions.
+//       bench_dem_population, or its y offset Y R_ij instead of 0.35 R_ij), over DURATION
+//       (1/gammadot): for cases that need a real aggregate (restructuring, yields,
+//       captures); the stored file holds its input positions.
 // compare re-runs every stored case of DIR (name containing filter) with the given
 // settings ("-": the configuration's default) and prints, per case, steps, wall time,
 // outcome agreement (bonded graph) and the largest final displacement from the stored
@@ -55,7 +56,7 @@ int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr,
                  "usage: dem_reference golden|yardstick OUTDIR [filter] | compare DIR [integrator] [tol] "
-                 "[far_field_refresh] [filter] [exact|reused] [yield_tol_factor] [run_in_tol_factor] [FLAGS: follow,lag,nolag,pcg,nopcg]\n");
+                 "[far_field_refresh] [filter] [exact|reused] [yield_tol_factor] [run_in_tol_factor] [FLAGS: follow,lag,nolag,pcg,nopcg,verbose,gap=X]\n");
     return 2;
   }
   const std::string mode = argv[1], dir = argv[2];
@@ -83,6 +84,10 @@ int main(int argc, char** argv) {
       const Vec3 cm = centre_of_mass(*big);
       for (const auto& p : big->x) c.xi.push_back(p - cm);
       c.xj = {bench_offset(outer_radius(*big) + 1.0)};  // a monomer, as bench_dem_population places it
+      if (argc > 7) {  // ... or at another y (a fraction of R_ij), e.g. for a capture
+        const double R = outer_radius(*big) + 1.0;
+        c.xj[0].y() = std::atof(argv[7]) * R;
+      }
       c.duration = std::atof(argv[5]);
       RunOverrides o;
       o.tol = 1e-6;
@@ -99,7 +104,7 @@ int main(int argc, char** argv) {
       if (argc > 7 && std::string(argv[7]) != "-") o.coupling = argv[7];
       o.yield_tol_factor = arg_or(argc, argv, 8, -1);
       o.run_in_tol_factor = arg_or(argc, argv, 9, -1);
-      if (argc > 10) apply_dev_flags(argv[10], o.stage_far_field_follow, o.spring_lag_correction, o.iterative_min_particles);
+      if (argc > 10) o.dev_flags = argv[10];
       std::printf(
           "| case | N | stored steps | steps (rejected) | wall (s) | same graph | bonds | max final \\|dx\\| (a) | "
           "notes |\n");

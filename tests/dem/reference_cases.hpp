@@ -177,23 +177,31 @@ struct RunOverrides {
   bool stage_far_field_follow = false;      // DemSettings::stage_far_field_follow (development)
   int iterative_min_particles = -1;         // DemSettings::iterative_min_particles; -1: the default
   std::optional<bool> spring_lag_correction;  // DemSettings::spring_lag_correction; unset: the default
+  std::string dev_flags;                     // apply_dev_flags, after the fields above
 };
 
 // Development flags of the benches, comma-separated: "follow"
 // (DemSettings::stage_far_field_follow), "lag" / "nolag" (DemSettings::spring_lag_correction
 // on / off), "pcg" / "nopcg" (DemSettings::iterative_min_particles 1 / 0: the stage-point
-// mobility solves iterative at every size / never); "-" or empty: none.
-inline void apply_dev_flags(const std::string& flags, bool& follow, std::optional<bool>& lag,
-                            int& iterative_min_particles) {
+// mobility solves iterative at every size / never), "verbose" (hand-overs and progress
+// on stderr), "norigid" (DemSettings::rigid_networks off: population A flexible
+// throughout), "gap=X", "settle=X", "minp=N" (DemSettings::rigid_network_gap, _settle,
+// _min_particles); "-" or empty: none.
+inline void apply_dev_flags(const std::string& flags, dem::DemSettings& s) {
   std::size_t pos = 0;
   while (pos <= flags.size()) {
     const std::size_t end = std::min(flags.find(',', pos), flags.size());
     const std::string f = flags.substr(pos, end - pos);
-    if (f == "follow") follow = true;
-    else if (f == "lag") lag = true;
-    else if (f == "nolag") lag = false;
-    else if (f == "pcg") iterative_min_particles = 1;
-    else if (f == "nopcg") iterative_min_particles = 0;
+    if (f == "follow") s.stage_far_field_follow = true;
+    else if (f == "lag") s.spring_lag_correction = true;
+    else if (f == "nolag") s.spring_lag_correction = false;
+    else if (f == "pcg") s.iterative_min_particles = 1;
+    else if (f == "nopcg") s.iterative_min_particles = 0;
+    else if (f == "verbose") s.quiet = false;
+    else if (f == "norigid") s.rigid_networks = false;
+    else if (f.rfind("gap=", 0) == 0) s.rigid_network_gap = std::stod(f.substr(4));
+    else if (f.rfind("settle=", 0) == 0) s.rigid_network_settle = std::stod(f.substr(7));
+    else if (f.rfind("minp=", 0) == 0) s.rigid_network_min_particles = std::stoi(f.substr(5));
     else if (!f.empty() && f != "-") throw std::runtime_error("unknown development flag '" + f + "'");
     pos = end + 1;
   }
@@ -212,6 +220,7 @@ inline StoredResult run_case(const ReferenceCase& c, const RunOverrides& o, dem:
   if (o.iterative_min_particles >= 0) s.iterative_min_particles = o.iterative_min_particles;
   if (o.spring_lag_correction) s.spring_lag_correction = *o.spring_lag_correction;
   if (o.run_in_tol_factor > 0) s.run_in_tol_factor = o.run_in_tol_factor;
+  apply_dev_flags(o.dev_flags, s);
   auto sys = make_system(c.xi, c.xj, cfg.springs_enabled());
   const dem::DemReport rep = dem::simulate(sys, c.duration, cfg, s);
   if (rep_out) *rep_out = rep;

@@ -1,13 +1,19 @@
 // The rigid-cluster integrator (in development, rigid_clusters.hpp) where it is proven,
+// for population B's rigid bodies and population A's rigid networks,
 // against the yardstick (tests/data/dem/yardstick, tol 1e-6 with the far field exact at
 // every evaluation). The trajectory writer's frame rule: test_trajectory.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 
+#include "contact/force_field.hpp"
+#include "contact/jkr.hpp"
 #include "core/error.hpp"
+#include "dem/rigid_clusters.hpp"
 #include "reference_cases.hpp"
 
 using namespace shearagg;
@@ -46,16 +52,139 @@ TEST(RigidClusters, MonomerOntoADimerKeepsTheBondedGraph) {
   EXPECT_LT(max_deviation(r.x, ref.x), 5e-3);
 }
 
-TEST(RigidClusters, RefusesPopulationA) {
-  // Population A's contacts roll and slide freely: its clusters are not rigid.
+// ---------------------------------------------------------------- population A
+// Rigid networks of centres with free spins (rigid_clusters.hpp, docs/dem.md "A rigid
+// network with free spins").
+
+namespace {
+// Spheres of radius 1 at the given centres with a bond for every touching pair.
+int floppy(const std::vector<Vec3>& x) {
+  const auto sys = make_system(x, {}, false);
+  contact::ContactSet cs;
   const RunConfig cfg = dem_config("A");
-  auto sys = make_system({Vec3(0, 0, -1), Vec3(0, 0, 1)}, {Vec3(0.4, 0.8, -3.8)}, false);
-  dem::DemSettings s = dem::DemSettings::from_config(cfg);
-  s.integrator = DemIntegrator::Rigid;
-  try {
-    dem::simulate(sys, 1.0, cfg, s);
-    FAIL() << "population A accepted";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::Usage);
+  contact::add_bonds(cs, sys.bonds, 0, contact::make_model(contact::params_from_config(cfg), cfg.units()));
+  std::vector<int> all(x.size());
+  for (size_t k = 0; k < x.size(); ++k) all[k] = static_cast<int>(k);
+  return dem::floppy_modes(x, all, cs);
+}
+}  // namespace
+
+TEST(RigidNetworks, FloppyModesOfKnownFrameworks) {
+  // Bar frameworks of touching unit spheres (bars of length 2), counted by hand:
+  // 3P coordinates - 6 rigid motions (5 on a line) - independent bars (Maxwell, with
+  // Calladine's correction where a bar is redundant).
+  const double s3 = std::sqrt(3.0);
+  const Vec3 a(0, 0, 0), b(2, 0, 0), c(1, s3, 0), d(1, s3 / 3, 2 * std::sqrt(2.0 / 3.0));
+  EXPECT_EQ(floppy({a}), 0);
+  EXPECT_EQ(floppy({a, b}), 0);                                    // a dimer: 6 - 5 - 1
+  EXPECT_EQ(floppy({a, b, Vec3(4, 0, 0)}), 2);                     // straight trimer: 9 - 5 - 2 (two bends)
+  EXPECT_EQ(floppy({a, b, c}), 0);                                 // triangle: 9 - 6 - 3
+  EXPECT_EQ(floppy({a, b, Vec3(2, 2, 0)}), 1);                     // bent trimer: 9 - 6 - 2 (its angle)
+  EXPECT_EQ(floppy({a, b, c, d}), 0);                              // tetrahedron: 12 - 6 - 6
+  EXPECT_EQ(floppy({a, b, Vec3(2, 2, 0), Vec3(0, 2, 0)}), 2);      // square ring: 12 - 6 - 4
+  const Vec3 e = 2 * Vec3(1, s3 / 3, 0) - d;                       // d mirrored through the face a b c
+  EXPECT_EQ(floppy({a, b, c, d, e}), 0);                           // triangular bipyramid: 15 - 6 - 9
+  EXPECT_EQ(floppy({a, b, c, d, d + Vec3(0, 0, 2)}), 2);           // tetrahedron and a sphere on one bond
+  // Octahedron of edge 2: 18 - 6 - 12.
+  const double r = std::sqrt(2.0);
+  EXPECT_EQ(floppy({Vec3(r, 0, 0), Vec3(-r, 0, 0), Vec3(0, r, 0), Vec3(0, -r, 0), Vec3(0, 0, r), Vec3(0, 0, -r)}),
+            0);
+}
+
+TEST(RigidNetworks, ADimerTumblesLikeTheFlexibleSolution) {
+  // A bonded population-A dimer alone in shear for 6/gammadot: its spheres spin freely and
+  // its centres turn as a rigid rod (the collinear body of the rigid-network model, with
+  // the axial turn removed). Reference: the flexible implicit integrator at tol 1e-8 with
+  // the far field rebuilt at every evaluation (the full model, JKR bond elastic).
+  // The bond starts at its unloaded JKR gap (E11 at F = 0), where the flexible solution
+  // keeps it: a dimer made at gap 0 would shorten by 6e-4 a in the flexible solution only.
+  const RunConfig cfg = dem_config("A");
+  const double h0 = contact::jkr_gap(contact::make_model(contact::params_from_config(cfg), cfg.units()), 0.0);
+  const Vec3 n = Vec3(0.3, 0.8, -0.5).normalized();
+  const std::vector<Vec3> xi = {-(1 + 0.5 * h0) * n, (1 + 0.5 * h0) * n};
+  RunOverrides tight;
+  tight.tol = 1e-8;
+  tight.far_field_refresh = 0;
+  tight.yield_tol_factor = tight.run_in_tol_factor = 1;
+  ReferenceCase c;
+  c.name = "dimer-A";
+  c.population = "A";
+  c.xi = xi;
+  c.duration = 6.0;
+  const StoredResult flex = run_case(c, tight);
+  RunOverrides o;
+  o.integrator = DemIntegrator::Rigid;
+  o.tol = 1e-7;
+  dem::DemReport rep;
+  // The rigid-network threshold is 16 particles; the test lowers it to the dimer.
+  o.dev_flags = "minp=2";
+  const StoredResult rigid = run_case(c, o, &rep);
+  const double d = max_deviation(rigid.x, flex.x);
+  const Vec3 n1 = (flex.x[1] - flex.x[0]).normalized();
+  std::printf("dimer axis turned by %.3f rad; rigid network %lld steps, %.2e a from the flexible solution\n",
+              std::acos(std::clamp(n1.dot(n), -1.0, 1.0)), static_cast<long long>(rigid.steps), d);
+  EXPECT_EQ(rep.rigid_handovers, 0);
+  EXPECT_GT(std::acos(std::clamp(n1.dot(n), -1.0, 1.0)), 0.5) << "the test needs a dimer that turns";
+  // Measured 2026-12-21: 28 steps, 2.1e-9 a. 1e-7 a: one rigid step's tolerance (the
+  // bond's elastic stretch under the tumbling loads is smaller still). Started at gap 0
+  // instead (the bond's relaxation left out) the deviation is 3.4e-4 a.
+  EXPECT_LT(d, 1e-7);
+}
+
+TEST(RigidNetworks, CompactAggregatesMatchTheYardstick) {
+  // Compact population-A aggregates of the reference run (no floppy modes) with a monomer
+  // over 8/gammadot, against their tight solutions (tol 1e-6, far field exact at every
+  // evaluation), with the default settings (rigid networks). Measured 2026-12-21: A51 34
+  // steps, 1.5e-4 a (flexible throughout, the default before: 2214 steps, 5.8e-3 a); A62
+  // 34 steps, 2.8e-4 a (flexible: 2431 steps, 7.2e-3 a).
+  for (const char* name : {"yardstick/reference-A51-monomer-8-A", "yardstick-long/reference-A62-monomer-8-A"}) {
+    const StoredResult ref = read_stored(std::string(SHEARAGG_TEST_DATA) + "/dem/" + name + ".json");
+    RunOverrides o;
+    dem::DemReport rep;
+    const StoredResult r = run_case(ref.input, o, &rep);
+    const double d = max_deviation(r.x, ref.x);
+    std::printf("%s: rigid network %lld steps, %.2e a from the yardstick\n", name, static_cast<long long>(r.steps), d);
+    EXPECT_EQ(r.bonds, ref.bonds);
+    EXPECT_EQ(rep.rigid_handovers, 0) << name;
+    // 1.5e-3 a: five times the larger measured deviation, and four times below the
+    // default integrator's.
+    EXPECT_LT(d, 1.5e-3) << name;
+    EXPECT_LT(r.steps, ref.steps / 20) << name;
   }
+}
+
+TEST(RigidNetworks, AWholeMissIsCloserToTheYardstickThanTheFlexibleIntegrator) {
+  // The whole E20 encounter of the A51 pair (112/gammadot, a miss) against its tight
+  // solution (tests/data/dem/yardstick-long, 91 028 steps). Measured 2026-12-21: rigid
+  // networks 450 steps, 1.7e-2 a, 1.5 s; flexible throughout 32 130 steps, 0.279 a, 81 s.
+  const StoredResult ref =
+      read_stored(std::string(SHEARAGG_TEST_DATA) + "/dem/yardstick-long/whole-A51-monomer-A.json");
+  dem::DemReport rep;
+  const StoredResult r = run_case(ref.input, RunOverrides{}, &rep);
+  const double d = max_deviation(r.x, ref.x);
+  std::printf("whole A51 miss: rigid networks %lld steps, %.2e a from the yardstick\n",
+              static_cast<long long>(r.steps), d);
+  EXPECT_EQ(r.bonds, ref.bonds);
+  EXPECT_EQ(rep.rigid_handovers, 0);
+  // 3e-2 a: the measured 1.7e-2 with margin for a different step sequence, and nine
+  // times below the flexible integrator's deviation.
+  EXPECT_LT(d, 3e-2);
+}
+
+TEST(RigidNetworks, AFloppyAggregateTakesTheDefaultPath) {
+  // A25 of the reference run has two floppy modes: the rigid description is refused at
+  // the start and the encounter is the flexible implicit integrator's, to the last bit.
+  const StoredResult ref =
+      read_stored(std::string(SHEARAGG_TEST_DATA) + "/dem/yardstick-long/reference-A25f2-monomer-8-A.json");
+  dem::DemReport rep;
+  ReferenceCase c = ref.input;
+  c.duration = 2.0;  // the identity shows as well over a quarter of the case
+  const StoredResult r = run_case(c, RunOverrides{}, &rep);  // the default: rigid networks where they hold
+  RunOverrides flexible;
+  flexible.dev_flags = "norigid";
+  const StoredResult def = run_case(c, flexible);
+  EXPECT_EQ(rep.rigid_handovers, 1);
+  EXPECT_NE(rep.rigid_handover_reason.find("2 floppy modes"), std::string::npos) << rep.rigid_handover_reason;
+  EXPECT_EQ(r.steps, def.steps);
+  EXPECT_EQ(max_deviation(r.x, def.x), 0.0);
 }
