@@ -104,6 +104,66 @@ int floppy_modes(const std::vector<Vec3>& x, const std::vector<int>& group, cons
 
 namespace {
 
+// Population A: the bodies of the rigid description, from the connected components of
+// the contact graph (groups, largest first). A rigid component is one body. A floppy
+// one is split into its rigid core, what is left after particles with fewer than three
+// bonds inside it are peeled off one after another (a particle with one or two bonds
+// turns about them), and the peeled particles, each its own body held to the others by
+// its bonds as length constraints. False, with the reason, when a floppy component has
+// no rigid core of at least four particles, more than kMaxSingles particles are peeled,
+// or the largest body has fewer than min_particles.
+constexpr int kMaxSingles = 12;
+bool network_bodies(const std::vector<Vec3>& x, const contact::ContactSet& cs, int min_particles,
+                    std::vector<std::vector<int>>& groups, std::string& why) {
+  std::vector<std::vector<int>> out;
+  int singles = 0;
+  for (const auto& comp : groups) {
+    const int f = comp.size() == 1 ? 0 : floppy_modes(x, comp, cs);
+    if (f == 0) {
+      out.push_back(comp);
+      continue;
+    }
+    std::vector<char> in(x.size(), 0);
+    for (int k : comp) in[static_cast<size_t>(k)] = 1;
+    for (bool peeled = true; peeled;) {
+      peeled = false;
+      std::vector<int> degree(x.size(), 0);
+      for (const auto& c : cs.pairs())
+        if (in[static_cast<size_t>(c.a)] && in[static_cast<size_t>(c.b)]) {
+          ++degree[static_cast<size_t>(c.a)];
+          ++degree[static_cast<size_t>(c.b)];
+        }
+      for (int k : comp)
+        if (in[static_cast<size_t>(k)] && degree[static_cast<size_t>(k)] < 3) {
+          in[static_cast<size_t>(k)] = 0;
+          peeled = true;
+        }
+    }
+    std::vector<int> core, rest;
+    for (int k : comp) (in[static_cast<size_t>(k)] ? core : rest).push_back(k);
+    const int fc = core.size() >= 4 ? floppy_modes(x, core, cs) : -1;
+    if (fc != 0) {
+      why = "a cluster of " + std::to_string(comp.size()) + " particles has " + std::to_string(f) + " floppy mode" +
+            (f > 1 ? "s" : "") + " and no rigid core";
+      return false;
+    }
+    out.push_back(core);
+    for (int k : rest) out.push_back({k});
+    singles += static_cast<int>(rest.size());
+  }
+  if (singles > kMaxSingles) {
+    why = std::to_string(singles) + " particles outside rigid cores (more than " + std::to_string(kMaxSingles) + ")";
+    return false;
+  }
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  if (static_cast<int>(out[0].size()) < min_particles) {
+    why = "the largest rigid body has fewer than " + std::to_string(min_particles) + " particles";
+    return false;
+  }
+  groups = std::move(out);
+  return true;
+}
+
 class RigidEngine {
  public:
   RigidEngine(EncounterSystem& sys, const RunConfig& cfg, const DemSettings& s, TrajectoryWriter* traj, double t0)
@@ -188,36 +248,38 @@ class RigidEngine {
   // ---------------------------------------------------------------- bodies
   void set_bodies(const std::vector<Vec3>& x) {
     groups_ = components(n_, contacts_);
+    if (network_) {
+      // Population A: rigid bodies (and bonds between them as constraints) where that
+      // holds, checked before the far field is inverted.
+      std::string why;
+      if (!network_bodies(x, contacts_, s_.rigid_network_min_particles, groups_, why)) {
+        handover_ = why;
+        stopped_x_ = x;
+        return;
+      }
+    }
     body_of_.assign(static_cast<size_t>(n_), 0);
     for (size_t g = 0; g < groups_.size(); ++g)
       for (int k : groups_[g]) body_of_[k] = static_cast<int>(g);
     const int G = static_cast<int>(groups_.size());
-    // Pairs of particles of different bodies: the only colloidal forces that move bodies.
+    // Pairs of particles of different bodies not bonded: the colloidal forces that move
+    // bodies. Bonded pairs of different bodies (population A's peeled particles) are
+    // length constraints at their present gap.
     cross_.clear();
+    links_.clear();
     for (int a = 0; a < n_; ++a)
       for (int b = a + 1; b < n_; ++b)
-        if (body_of_[a] != body_of_[b]) cross_.emplace_back(a, b);
-    if (network_) {
-      // Population A: every body must be a rigid framework of centres, and no pair of
-      // different bodies within the hand-over gap; checked before the far field is inverted.
-      axis_.assign(static_cast<size_t>(G), Vec3::Zero());
-      if (static_cast<int>(groups_[0].size()) < s_.rigid_network_min_particles) {
-        handover_ = "the largest cluster has fewer than " + std::to_string(s_.rigid_network_min_particles) +
-                    " particles";
-        stopped_x_ = x;
-        return;
-      }
-      for (int g = 0; g < G; ++g) {
-        const int f = floppy_modes(x, groups_[g], contacts_);
-        if (f > 0) {
-          handover_ = "a cluster of " + std::to_string(groups_[g].size()) + " particles has " + std::to_string(f) +
-                      " floppy mode" + (f > 1 ? "s" : "");
-          stopped_x_ = x;
-          return;
+        if (body_of_[a] != body_of_[b]) {
+          if (contacts_.contains(a, b))
+            links_.push_back({a, b, (x[b] - x[a]).norm() - 2.0});
+          else
+            cross_.emplace_back(a, b);
         }
+    if (network_) {
+      axis_.assign(static_cast<size_t>(G), Vec3::Zero());
+      for (int g = 0; g < G; ++g)
         if (groups_[g].size() > 1 && collinear(x, groups_[g]))
           axis_[g] = (x[groups_[g].back()] - x[groups_[g].front()]).normalized();
-      }
       if (!network_gaps_ok(x)) {
         stopped_x_ = x;
         return;
@@ -340,7 +402,42 @@ class RigidEngine {
     const Eigen::LLT<MatX> llt(A);
     if (llt.info() != Eigen::Success)
       fail(ErrorKind::Numerical, "rigid clusters: body resistance not positive definite");
-    const VecX dV = llt.solve(Fc + b);
+    VecX dV = llt.solve(Fc + b);
+    if (!links_.empty()) {
+      // Bond lengths held (population A's peeled particles): C dV = d, with C dV the rate
+      // of change of each linked gap through the body velocities relative to the
+      // undisturbed flow, d that rate's undisturbed part taken away, plus the drift
+      // correction -(h - h0)/tau. Lagrange multipliers mu (the bond's normal force, > 0
+      // pushing apart): A dV = F + C^T mu, (C A^-1 C^T) mu = d - C A^-1 F.
+      const int L = static_cast<int>(links_.size());
+      MatX C = MatX::Zero(L, hydro_.unknowns());
+      VecX d(L);
+      for (int r = 0; r < L; ++r) {
+        const Link& l = links_[static_cast<size_t>(r)];
+        const Vec3 dx = x[l.b] - x[l.a];
+        const Vec3 n = dx.normalized();
+        const int ga = body_of_[l.a], gb = body_of_[l.b];
+        const Vec3 ra = x[l.a] - X[ga], rb = x[l.b] - X[gb];
+        const int ca = hydro_.body_column(ga), cb = hydro_.body_column(gb);
+        C.block<1, 3>(r, cb) += n.transpose();
+        C.block<1, 3>(r, cb + 3) += rb.cross(n).transpose();
+        C.block<1, 3>(r, ca) -= n.transpose();
+        C.block<1, 3>(r, ca + 3) -= ra.cross(n).transpose();
+        // Undisturbed part of a particle's velocity in its body's motion: u_inf(x_k) - E r_k
+        // (u_inf = gammadot y e_z, E its rate of strain).
+        auto w = [](const Vec3& xk, const Vec3& rk) -> Vec3 {
+          return Vec3(0, 0, xk.y()) - Vec3(0, 0.5 * rk.z(), 0.5 * rk.y());
+        };
+        d(r) = -(dx.norm() - 2.0 - l.h0) / kLinkRelaxation - n.dot(w(x[l.b], rb) - w(x[l.a], ra));
+      }
+      const MatX Y = llt.solve(C.transpose());
+      const Eigen::LLT<MatX> sl(C * Y);
+      if (sl.info() != Eigen::Success)
+        fail(ErrorKind::Numerical, "rigid clusters: the bond constraints are not independent");
+      const VecX mu = sl.solve(d - C * dV);
+      dV += Y * mu;
+      if (keep) mu_last_ = mu;
+    }
     if (!dV.allFinite()) fail(ErrorKind::Numerical, "rigid clusters: non-finite body velocity");
     if (keep) dV_last_ = dV;
     dy.resize(7 * G);
@@ -627,7 +724,20 @@ class RigidEngine {
     VecX fc;
     contact::Jacobian J;
     ff_.evaluate(x, contacts_, fc, &J);
-    const VecX f = fc + hydro_.particle_loads(dV_last_);
+    VecX f = fc + hydro_.particle_loads(dV_last_);
+    // A held bond carries its constraint force mu, not the JKR force at its gap; a bond in
+    // tension beyond kYieldFraction of the pull-off force ends the rigid description.
+    double ratio = 0;
+    for (size_t r = 0; r < links_.size(); ++r) {
+      const Link& l = links_[r];
+      const Vec3 dx = x[l.b] - x[l.a];
+      const Vec3 n = dx.normalized();
+      const double mu = mu_last_.size() == static_cast<Eigen::Index>(links_.size()) ? mu_last_(static_cast<Eigen::Index>(r)) : 0.0;
+      const double corr = mu - ff_.central_force(dx.norm() - 2.0, true).force;
+      f.segment<3>(6 * l.b) += corr * n;
+      f.segment<3>(6 * l.a) -= corr * n;
+      ratio = std::max(ratio, -mu / model_.f_adh);
+    }
     std::vector<int> dof(static_cast<size_t>(n_), -1);
     int m = 0;
     for (const auto& grp : groups_)
@@ -636,7 +746,7 @@ class RigidEngine {
           dof[k] = m;
           m += 3;
         }
-    if (m == 0) return;
+    if (m == 0) return finish_monitor(ratio);
     std::vector<Eigen::Triplet<double>> t;
     auto add_pair = [&](int a, int b, const Mat3& k) {
       for (int i = 0; i < 3; ++i)
@@ -656,6 +766,7 @@ class RigidEngine {
     std::vector<Bar> bars;
     double kscale = 0;
     for (const auto& c : contacts_.pairs()) {  // K = -dF/dx = -F'(h) n n^T
+      if (body_of_[c.a] != body_of_[c.b]) continue;  // a held bond (above)
       const Vec3 d = x[c.b] - x[c.a];
       const double r = d.norm();
       const auto fs = ff_.central_force(r - 2.0, true);
@@ -713,7 +824,6 @@ class RigidEngine {
     }
     const VecX delta = ldlt.solve(rhs);
     auto disp = [&](int k) { return Vec3(delta.segment<3>(dof[k])); };
-    double ratio = 0;
     for (const auto& bar : bars) {
       const double dh = bar.n.dot(disp(bar.b) - disp(bar.a));
       const double h1 = bar.gap + dh;
@@ -733,6 +843,9 @@ class RigidEngine {
             return;
           }
         }
+    finish_monitor(ratio);
+  }
+  void finish_monitor(double ratio) {
     max_ratio_ = std::max(max_ratio_, ratio);
     if (ratio > kYieldFraction) {
       char buf[160];
@@ -767,6 +880,16 @@ class RigidEngine {
   std::vector<std::vector<int>> groups_;
   std::vector<int> body_of_;
   std::vector<std::pair<int, int>> cross_;
+  // Population A: bonds between different bodies, held at the gap h0 they had when the
+  // bodies were made; their normal forces of the last kept evaluation.
+  struct Link {
+    int a, b;
+    double h0;
+  };
+  std::vector<Link> links_;
+  VecX mu_last_;
+  // Drift correction of the held bond lengths (1/gammadot): slow beside every step.
+  static constexpr double kLinkRelaxation = 1.0;
   VecX y_, k1_, dV_last_;
   std::vector<Vec3> def_x_, def_th_;  // last quasi-static deformation (lab, rigid part removed)
   bool k1_valid_ = false, after_reject_ = false;
@@ -796,18 +919,17 @@ bool NetworkResume::operator()(double t, const std::vector<Vec3>& x, const conta
     if (checked_) changed_at_ = t;
     graph_ = graph;
     checked_ = true;
-    const auto groups = components(n, cs);
-    rigid_ = !groups.empty() && static_cast<int>(groups[0].size()) >= min_particles_;
+    auto groups = components(n, cs);
+    std::string why;
+    rigid_ = network_bodies(x, cs, min_particles_, groups, why);
     body_of_.assign(static_cast<size_t>(n), 0);
-    for (size_t g = 0; g < groups.size(); ++g) {
+    for (size_t g = 0; g < groups.size(); ++g)
       for (int k : groups[g]) body_of_[k] = static_cast<int>(g);
-      if (rigid_ && floppy_modes(x, groups[g], cs) > 0) rigid_ = false;
-    }
   }
   if (!rigid_ || t - changed_at_ < settle_) return false;
   for (int a = 0; a < n; ++a)
     for (int b = a + 1; b < n; ++b)
-      if (body_of_[a] != body_of_[b] && (x[b] - x[a]).norm() - 2.0 < gap_) return false;
+      if (body_of_[a] != body_of_[b] && (x[b] - x[a]).norm() - 2.0 < gap_ && !cs.contains(a, b)) return false;
   return true;
 }
 

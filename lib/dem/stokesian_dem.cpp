@@ -118,9 +118,12 @@ DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, 
         FlexibleState st(sys, cfg, si, traj.get(), rr.stopped_at);
         RosenbrockW integ(st, ros2_tableau());
         NetworkResume resume(2 * s.rigid_network_gap, s.rigid_network_settle, s.rigid_network_min_particles);
+        resume(st.t, st.x, st.contacts);  // the graph at the hand-over: its changes count from here
         const double t_min = rr.stopped_at + window;
-        rep.append(run_flexible(st, integ, duration,
-                                [&](const FlexibleState& f) { return f.t >= t_min && resume(f.t, f.x, f.contacts); }));
+        rep.append(run_flexible(st, integ, duration, [&](const FlexibleState& f) {
+          const bool rigid = resume(f.t, f.x, f.contacts);  // at every step, so that every graph change is seen
+          return f.t >= t_min && rigid;
+        }));
         rep.rigid_flexible_time += st.t - rr.stopped_at;
         t = st.t;
         continue;

@@ -171,20 +171,58 @@ TEST(RigidNetworks, AWholeMissIsCloserToTheYardstickThanTheFlexibleIntegrator) {
   EXPECT_LT(d, 3e-2);
 }
 
-TEST(RigidNetworks, AFloppyAggregateTakesTheDefaultPath) {
-  // A25 of the reference run has two floppy modes: the rigid description is refused at
-  // the start and the encounter is the flexible implicit integrator's, to the last bit.
+TEST(RigidNetworks, AWholeCaptureIsCloserToTheYardstickThanTheFlexibleIntegrator) {
+  // The A51 aggregate meeting a monomer at y0 = 0.1 R_ij over 140/gammadot: captured, the
+  // monomer rolls on one bond, then in a groove on two (82/gammadot), then settles on
+  // three. Tight solution in tests/data/dem/yardstick-long (116 832 steps, 13 min CPU).
+  // Measured 2026-12-21: rigid networks 2350 steps, 2.7e-2 a (the rolling monomer a body
+  // held by its bonds, the run-ins flexible: 3.4/gammadot); flexible throughout 40 037
+  // steps, 0.268 a.
+  const StoredResult ref = read_stored(std::string(SHEARAGG_TEST_DATA) + "/dem/yardstick-long/hit-A51-monomer-A.json");
+  dem::DemReport rep;
+  const StoredResult r = run_case(ref.input, RunOverrides{}, &rep);
+  const double d = max_deviation(r.x, ref.x);
+  std::printf("whole A51 capture: rigid networks %lld steps, %.2e a from the yardstick, %.2f/gammadot flexible\n",
+              static_cast<long long>(r.steps), d, rep.rigid_flexible_time);
+  EXPECT_EQ(r.bonds, ref.bonds);
+  EXPECT_EQ(rep.contacts_formed, 3);
+  EXPECT_LT(rep.rigid_flexible_time, 10.0) << "only the contact run-ins are flexible";
+  // 6e-2 a: twice the measured deviation (a different step sequence moves the capture's
+  // run-ins), and four times below the flexible integrator's.
+  EXPECT_LT(d, 6e-2);
+}
+
+TEST(RigidNetworks, AFloppyAggregateWithARigidCoreMatchesTheYardstick) {
+  // A25 of the reference run has two floppy modes; peeled of its particles with fewer than
+  // three bonds it leaves a rigid core, and the peeled particles move as bodies held by
+  // their bonds. Measured 2026-12-21: 40 steps, 3.5e-4 a from the yardstick (flexible
+  // throughout: 1843 steps, 5.0e-3 a; the whole aggregate as one rigid network: 0.62 a).
   const StoredResult ref =
       read_stored(std::string(SHEARAGG_TEST_DATA) + "/dem/yardstick-long/reference-A25f2-monomer-8-A.json");
   dem::DemReport rep;
+  const StoredResult r = run_case(ref.input, RunOverrides{}, &rep);
+  const double d = max_deviation(r.x, ref.x);
+  std::printf("A25 (2 floppy modes): rigid core and held bonds, %lld steps, %.2e a\n", static_cast<long long>(r.steps),
+              d);
+  EXPECT_EQ(r.bonds, ref.bonds);
+  EXPECT_EQ(rep.rigid_handovers, 0);
+  EXPECT_LT(d, 1.5e-3);  // as CompactAggregatesMatchTheYardstick
+}
+
+TEST(RigidNetworks, AFloppyAggregateWithoutRigidCoreTakesTheDefaultPath) {
+  // The yardstick's random 49-tree has no rigid core: the rigid description is refused at
+  // the start and the encounter is the flexible implicit integrator's, to the last bit.
+  const StoredResult ref =
+      read_stored(std::string(SHEARAGG_TEST_DATA) + "/dem/yardstick/cluster49-monomer-4-A.json");
+  dem::DemReport rep;
   ReferenceCase c = ref.input;
-  c.duration = 2.0;  // the identity shows as well over a quarter of the case
+  c.duration = 0.5;  // the identity shows as well over an eighth of the case
   const StoredResult r = run_case(c, RunOverrides{}, &rep);  // the default: rigid networks where they hold
   RunOverrides flexible;
   flexible.dev_flags = "norigid";
   const StoredResult def = run_case(c, flexible);
   EXPECT_EQ(rep.rigid_handovers, 1);
-  EXPECT_NE(rep.rigid_handover_reason.find("2 floppy modes"), std::string::npos) << rep.rigid_handover_reason;
+  EXPECT_NE(rep.rigid_handover_reason.find("no rigid core"), std::string::npos) << rep.rigid_handover_reason;
   EXPECT_EQ(r.steps, def.steps);
   EXPECT_EQ(max_deviation(r.x, def.x), 0.0);
 }
