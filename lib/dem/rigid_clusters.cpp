@@ -109,9 +109,10 @@ namespace {
 // one is split into its rigid core, what is left after particles with fewer than three
 // bonds inside it are peeled off one after another (a particle with one or two bonds
 // turns about them), and the peeled particles, each its own body held to the others by
-// its bonds as length constraints. False, with the reason, when a floppy component has
-// no rigid core of at least four particles, more than kMaxSingles particles are peeled,
-// or the largest body has fewer than min_particles.
+// its bonds as length constraints; a floppy component of at most four particles without
+// a rigid core (a bent trimer) is all single particles. False, with the reason, when a
+// larger floppy component has no rigid core of at least four particles, more than
+// kMaxSingles particles are single, or the largest body has fewer than min_particles.
 constexpr int kMaxSingles = 12;
 bool network_bodies(const std::vector<Vec3>& x, const contact::ContactSet& cs, int min_particles,
                     std::vector<std::vector<int>>& groups, std::string& why) {
@@ -143,11 +144,18 @@ bool network_bodies(const std::vector<Vec3>& x, const contact::ContactSet& cs, i
     for (int k : comp) (in[static_cast<size_t>(k)] ? core : rest).push_back(k);
     const int fc = core.size() >= 4 ? floppy_modes(x, core, cs) : -1;
     if (fc != 0) {
-      why = "a cluster of " + std::to_string(comp.size()) + " particles has " + std::to_string(f) + " floppy mode" +
-            (f > 1 ? "s" : "") + " and no rigid core";
-      return false;
+      // No rigid core: a small component (a floppy partner: a bent trimer, a chain) is
+      // all single particles; a large one is left to the flexible integrator.
+      if (comp.size() > 4) {
+        why = "a cluster of " + std::to_string(comp.size()) + " particles has " + std::to_string(f) + " floppy mode" +
+              (f > 1 ? "s" : "") + " and no rigid core";
+        return false;
+      }
+      core.clear();
+      rest = comp;
+    } else {
+      out.push_back(core);
     }
-    out.push_back(core);
     for (int k : rest) out.push_back({k});
     singles += static_cast<int>(rest.size());
   }
@@ -292,6 +300,21 @@ class RigidEngine {
       y_.segment<4>(7 * g + 3) << 1, 0, 0, 0;  // w, x, y, z
     }
     k1_valid_ = false;
+    if (!links_.empty()) {
+      // The held bonds must be independent constraints (a floppy component braced twice
+      // somewhere is not), else their multipliers are not defined.
+      std::vector<Vec3> X(static_cast<size_t>(G));
+      for (int g = 0; g < G; ++g) X[g] = hydro_.initial_centroid(g);
+      MatX C;
+      VecX d;
+      link_rows(x, X, C, d);
+      Eigen::ColPivHouseholderQR<MatX> qr(C.transpose());
+      qr.setThreshold(1e-8);
+      if (qr.rank() < C.rows()) {
+        handover_ = "the bonds between rigid bodies are not independent constraints";
+        stopped_x_ = x;
+      }
+    }
   }
 
   // Population A: false (and the hand-over reason set) when a pair of different bodies is
@@ -409,27 +432,9 @@ class RigidEngine {
       // undisturbed flow, d that rate's undisturbed part taken away, plus the drift
       // correction -(h - h0)/tau. Lagrange multipliers mu (the bond's normal force, > 0
       // pushing apart): A dV = F + C^T mu, (C A^-1 C^T) mu = d - C A^-1 F.
-      const int L = static_cast<int>(links_.size());
-      MatX C = MatX::Zero(L, hydro_.unknowns());
-      VecX d(L);
-      for (int r = 0; r < L; ++r) {
-        const Link& l = links_[static_cast<size_t>(r)];
-        const Vec3 dx = x[l.b] - x[l.a];
-        const Vec3 n = dx.normalized();
-        const int ga = body_of_[l.a], gb = body_of_[l.b];
-        const Vec3 ra = x[l.a] - X[ga], rb = x[l.b] - X[gb];
-        const int ca = hydro_.body_column(ga), cb = hydro_.body_column(gb);
-        C.block<1, 3>(r, cb) += n.transpose();
-        C.block<1, 3>(r, cb + 3) += rb.cross(n).transpose();
-        C.block<1, 3>(r, ca) -= n.transpose();
-        C.block<1, 3>(r, ca + 3) -= ra.cross(n).transpose();
-        // Undisturbed part of a particle's velocity in its body's motion: u_inf(x_k) - E r_k
-        // (u_inf = gammadot y e_z, E its rate of strain).
-        auto w = [](const Vec3& xk, const Vec3& rk) -> Vec3 {
-          return Vec3(0, 0, xk.y()) - Vec3(0, 0.5 * rk.z(), 0.5 * rk.y());
-        };
-        d(r) = -(dx.norm() - 2.0 - l.h0) / kLinkRelaxation - n.dot(w(x[l.b], rb) - w(x[l.a], ra));
-      }
+      MatX C;
+      VecX d;
+      link_rows(x, X, C, d);
       const MatX Y = llt.solve(C.transpose());
       const Eigen::LLT<MatX> sl(C * Y);
       if (sl.info() != Eigen::Success)
@@ -452,6 +457,33 @@ class RigidEngine {
       dy.segment<3>(7 * g + 4) = 0.5 * (q(0) * W + W.cross(Vec3(q(1), q(2), q(3))));
     }
     return true;
+  }
+
+  // The held bonds' rows: C dV = d, with C dV the rate of change of each linked gap
+  // through the body velocities relative to the undisturbed flow, d that rate's
+  // undisturbed part taken away, plus the drift correction -(h - h0)/tau.
+  void link_rows(const std::vector<Vec3>& x, const std::vector<Vec3>& X, MatX& C, VecX& d) const {
+    const int L = static_cast<int>(links_.size());
+    C = MatX::Zero(L, hydro_.unknowns());
+    d.resize(L);
+    for (int r = 0; r < L; ++r) {
+      const Link& l = links_[static_cast<size_t>(r)];
+      const Vec3 dx = x[l.b] - x[l.a];
+      const Vec3 n = dx.normalized();
+      const int ga = body_of_[l.a], gb = body_of_[l.b];
+      const Vec3 ra = x[l.a] - X[ga], rb = x[l.b] - X[gb];
+      const int ca = hydro_.body_column(ga), cb = hydro_.body_column(gb);
+      C.block<1, 3>(r, cb) += n.transpose();
+      C.block<1, 3>(r, cb + 3) += rb.cross(n).transpose();
+      C.block<1, 3>(r, ca) -= n.transpose();
+      C.block<1, 3>(r, ca + 3) -= ra.cross(n).transpose();
+      // Undisturbed part of a particle's velocity in its body's motion: u_inf(x_k) - E r_k
+      // (u_inf = gammadot y e_z, E its rate of strain).
+      auto w = [](const Vec3& xk, const Vec3& rk) -> Vec3 {
+        return Vec3(0, 0, xk.y()) - Vec3(0, 0.5 * rk.z(), 0.5 * rk.y());
+      };
+      d(r) = -(dx.norm() - 2.0 - l.h0) / kLinkRelaxation - n.dot(w(x[l.b], rb) - w(x[l.a], ra));
+    }
   }
 
   // ---------------------------------------------------------------- one step
