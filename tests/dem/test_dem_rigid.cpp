@@ -209,6 +209,22 @@ TEST(RigidNetworks, AFloppyAggregateWithARigidCoreMatchesTheYardstick) {
   EXPECT_LT(d, 1.5e-3);  // as CompactAggregatesMatchTheYardstick
 }
 
+TEST(RigidNetworks, AWholeMissOfAFloppyAggregateIsCloserToTheYardstick) {
+  // A34 of A r0 at event 400 (three floppy modes: a rigid core and three peeled particles)
+  // meeting a monomer over the whole E20 encounter (112/gammadot, a miss), against its
+  // tight solution (87 870 steps). Measured 2026-12-21: 726 steps, 4.2e-3 a, 4 s; flexible
+  // throughout 34 407 steps, 0.397 a, 38 s.
+  const StoredResult ref =
+      read_stored(std::string(SHEARAGG_TEST_DATA) + "/dem/yardstick-long/whole-A34f3-monomer-A.json");
+  dem::DemReport rep;
+  const StoredResult r = run_case(ref.input, RunOverrides{}, &rep);
+  const double d = max_deviation(r.x, ref.x);
+  std::printf("whole A34 (3 floppy modes) miss: %lld steps, %.2e a\n", static_cast<long long>(r.steps), d);
+  EXPECT_EQ(r.bonds, ref.bonds);
+  EXPECT_EQ(rep.rigid_handovers, 0);
+  EXPECT_LT(d, 2e-2);  // five times the measured deviation, twenty times below the flexible integrator's
+}
+
 TEST(RigidNetworks, AFloppyAggregateWithoutRigidCoreTakesTheDefaultPath) {
   // The yardstick's random 49-tree has no rigid core: the rigid description is refused at
   // the start and the encounter is the flexible implicit integrator's, to the last bit.
