@@ -11,6 +11,7 @@
 #include "contact/force_field.hpp"
 #include "contact/springs.hpp"
 #include "core/error.hpp"
+#include "dem/failure_dump.hpp"
 #include "hydro/rigid_bodies.hpp"
 
 namespace shearagg::dem {
@@ -205,18 +206,33 @@ class RigidEngine {
     }
     double h = 1e-2;
     frame(sys_.x);
-    // The rigid description must hold from the start (a resumed or pre-loaded cluster).
-    if (!rhs(y_, k1_, true)) overlapping();
-    k1_valid_ = true;
-    monitor(positions());
-    while (handover_.empty() && t_ < duration * (1 - 1e-14)) {
-      if (rep_.steps + rep_.rejected >= s_.max_steps)
-        fail(ErrorKind::Numerical,
-             "rigid clusters: more than dem.max_steps = " + std::to_string(s_.max_steps) + " steps");
-      if (h < s_.dt_min) fail(ErrorKind::Numerical, "rigid clusters: time step collapsed to " + std::to_string(h));
-      h = step(std::min(h, duration - t_));
-      if (!handover_.empty()) break;
-      if (traj_ && rep_.steps % std::max(1, s_.trajectory_stride) == 0) frame(positions());
+    try {
+      // The rigid description must hold from the start (a resumed or pre-loaded cluster).
+      if (!rhs(y_, k1_, true)) overlapping();
+      k1_valid_ = true;
+      monitor(positions());
+      while (handover_.empty() && t_ < duration * (1 - 1e-14)) {
+        if (rep_.steps + rep_.rejected >= s_.max_steps)
+          fail(ErrorKind::Numerical,
+               "rigid clusters: more than dem.max_steps = " + std::to_string(s_.max_steps) + " steps");
+        if (h < s_.dt_min) fail(ErrorKind::Numerical, "rigid clusters: time step collapsed to " + std::to_string(h));
+        h = step(std::min(h, duration - t_));
+        if (!handover_.empty()) break;
+        if (traj_ && rep_.steps % std::max(1, s_.trajectory_stride) == 0) frame(positions());
+      }
+    } catch (const Error& e) {
+      // The same diagnostic as the flexible integrator's: the last accepted state to the
+      // failure dump, the trajectory discarded.
+      if (e.kind() != ErrorKind::Numerical) throw;
+      if (traj_) traj_->discard();
+      const auto x = positions();
+      const contact::ContactSet lab = lab_contacts();
+      std::string where;
+      if (!s_.failure_dump_path.empty() &&
+          write_failure_dump(s_.failure_dump_path, {e.what(), t_, rep_.steps, rep_.rejected, &x, &lab}, cfg_.units()))
+        where = " (last state written to " + s_.failure_dump_path + ")";
+      fail(ErrorKind::Numerical, "numerical failure at t = " + std::to_string(t_) + "/gammadot, step " +
+                                     std::to_string(rep_.steps) + " (rigid description): " + e.what() + where);
     }
     // The state handed back: the rigid poses plus the quasi-static elastic deformation
     // of the last monitor evaluation (what the flexible bonds would show under the

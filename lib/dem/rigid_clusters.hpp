@@ -26,16 +26,20 @@
 // window of time (simulate() in stokesian_dem.cpp), after which the rigid description
 // resumes from the new state (its bonds, possibly restructured, define the bodies).
 //
-// Population A (no springs; docs/dem.md "A rigid network with free spins"): a JKR contact
-// carries only a normal force, so a cluster cannot resist rolling or sliding but the
-// lengths of its bonds are held. A cluster whose framework of centres has no floppy
-// mode (floppy_modes() = 0) moves as a rigid network of centres with every sphere
-// spinning freely (hydro::RigidBodyHydro with free spins). The rigid description is
-// refused at the start (the flexible integrator takes over) when a cluster is floppy, the
-// largest has fewer than DemSettings::rigid_network_min_particles particles or a pair of
-// different clusters is within DemSettings::rigid_network_gap, and it ends
-// when such a pair comes within that gap or when the bonds' normal forces under the
-// loads of the rigid motion approach the JKR pull-off force.
+// Population A (no springs; docs/dem.md "Rigid networks of population A"; part of the
+// default implicit integrator, DemSettings::rigid_networks): a JKR contact carries only a
+// normal force, so a cluster cannot resist rolling or sliding but the lengths of its
+// bonds are held. A cluster whose framework of centres has no floppy mode
+// (floppy_modes() = 0) moves as a rigid network of centres with every sphere spinning
+// freely (hydro::RigidBodyHydro with free spins). A floppy cluster is split into its
+// rigid core (peeled of particles with fewer than three bonds) and the peeled particles,
+// bodies of their own held to the rest by their bonds as length constraints (Lagrange
+// multipliers: the bond forces). The rigid description is refused at the start (the
+// flexible integrator takes over) when no such split exists, the largest body has fewer
+// than DemSettings::rigid_network_min_particles particles or an unbonded pair of
+// different bodies is within DemSettings::rigid_network_gap; it ends when such a pair
+// comes within that gap or when a bond's tension under the loads of the rigid motion
+// approaches the JKR pull-off force.
 #pragma once
 #include <string>
 #include <vector>

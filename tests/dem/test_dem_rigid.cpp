@@ -242,3 +242,31 @@ TEST(RigidNetworks, AFloppyAggregateWithoutRigidCoreTakesTheDefaultPath) {
   EXPECT_EQ(r.steps, def.steps);
   EXPECT_EQ(max_deviation(r.x, def.x), 0.0);
 }
+
+TEST(RigidNetworks, ANumericalFailureWritesTheFailureDump) {
+  // A failure inside the rigid description (here: dem.max_steps reached) stops like the
+  // flexible integrator's: Error(Numerical) naming the rigid description, the last state
+  // in the failure dump.
+  const StoredResult ref =
+      read_stored(std::string(SHEARAGG_TEST_DATA) + "/dem/yardstick/reference-A51-monomer-8-A.json");
+  const RunConfig cfg = dem_config("A");
+  dem::DemSettings s = dem::DemSettings::from_config(cfg);
+  s.max_steps = 5;
+  const auto dump = std::filesystem::temp_directory_path() / "shearagg-rigid-failure.json";
+  std::filesystem::remove(dump);
+  s.failure_dump_path = dump.string();
+  auto sys = make_system(ref.input.xi, ref.input.xj, false);
+  try {
+    dem::simulate(sys, ref.input.duration, cfg, s);
+    FAIL() << "no failure";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Numerical);
+    EXPECT_NE(std::string(e.what()).find("rigid description"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("max_steps"), std::string::npos) << e.what();
+  }
+  std::ifstream in(dump);
+  ASSERT_TRUE(in.good()) << "no failure dump";
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j.at("positions").size(), ref.input.xi.size() + ref.input.xj.size());
+  std::filesystem::remove(dump);
+}
