@@ -67,6 +67,21 @@ int floppy(const std::vector<Vec3>& x) {
   for (size_t k = 0; k < x.size(); ++k) all[k] = static_cast<int>(k);
   return dem::floppy_modes(x, all, cs);
 }
+
+// A stored tight solution (path under tests/data/dem) re-run with the default settings.
+struct AgainstTight {
+  StoredResult ref, r;
+  dem::DemReport rep;
+  double deviation = 0;
+};
+AgainstTight run_default(const std::string& stored) {
+  AgainstTight a;
+  a.ref = read_stored(std::string(SHEARAGG_TEST_DATA) + "/dem/" + stored);
+  a.r = run_case(a.ref.input, RunOverrides{}, &a.rep);
+  a.deviation = max_deviation(a.r.x, a.ref.x);
+  EXPECT_EQ(a.r.bonds, a.ref.bonds) << stored;
+  return a;
+}
 }  // namespace
 
 TEST(RigidNetworks, FloppyModesOfKnownFrameworks) {
@@ -157,15 +172,11 @@ TEST(RigidNetworks, AWholeMissIsCloserToTheYardstickThanTheFlexibleIntegrator) {
   // The whole E20 encounter of the A51 pair (112/gammadot, a miss) against its tight
   // solution (tests/data/dem/yardstick-long, 91 028 steps). Measured 2026-12-21: rigid
   // networks 450 steps, 1.7e-2 a, 1.5 s; flexible throughout 32 130 steps, 0.279 a, 81 s.
-  const StoredResult ref =
-      read_stored(std::string(SHEARAGG_TEST_DATA) + "/dem/yardstick-long/whole-A51-monomer-A.json");
-  dem::DemReport rep;
-  const StoredResult r = run_case(ref.input, RunOverrides{}, &rep);
-  const double d = max_deviation(r.x, ref.x);
+  const AgainstTight a = run_default("yardstick-long/whole-A51-monomer-A.json");
+  const double d = a.deviation;
   std::printf("whole A51 miss: rigid networks %lld steps, %.2e a from the yardstick\n",
-              static_cast<long long>(r.steps), d);
-  EXPECT_EQ(r.bonds, ref.bonds);
-  EXPECT_EQ(rep.rigid_handovers, 0);
+              static_cast<long long>(a.r.steps), d);
+  EXPECT_EQ(a.rep.rigid_handovers, 0);
   // 3e-2 a: the measured 1.7e-2 with margin for a different step sequence, and nine
   // times below the flexible integrator's deviation.
   EXPECT_LT(d, 3e-2);
@@ -178,15 +189,12 @@ TEST(RigidNetworks, AWholeCaptureIsCloserToTheYardstickThanTheFlexibleIntegrator
   // Measured 2026-12-21: rigid networks 2350 steps, 2.7e-2 a (the rolling monomer a body
   // held by its bonds, the run-ins flexible: 3.4/gammadot); flexible throughout 40 037
   // steps, 0.268 a.
-  const StoredResult ref = read_stored(std::string(SHEARAGG_TEST_DATA) + "/dem/yardstick-long/hit-A51-monomer-A.json");
-  dem::DemReport rep;
-  const StoredResult r = run_case(ref.input, RunOverrides{}, &rep);
-  const double d = max_deviation(r.x, ref.x);
+  const AgainstTight a = run_default("yardstick-long/hit-A51-monomer-A.json");
+  const double d = a.deviation;
   std::printf("whole A51 capture: rigid networks %lld steps, %.2e a from the yardstick, %.2f/gammadot flexible\n",
-              static_cast<long long>(r.steps), d, rep.rigid_flexible_time);
-  EXPECT_EQ(r.bonds, ref.bonds);
-  EXPECT_EQ(rep.contacts_formed, 3);
-  EXPECT_LT(rep.rigid_flexible_time, 10.0) << "only the contact run-ins are flexible";
+              static_cast<long long>(a.r.steps), d, a.rep.rigid_flexible_time);
+  EXPECT_EQ(a.rep.contacts_formed, 3);
+  EXPECT_LT(a.rep.rigid_flexible_time, 10.0) << "only the contact run-ins are flexible";
   // 6e-2 a: twice the measured deviation (a different step sequence moves the capture's
   // run-ins), and four times below the flexible integrator's.
   EXPECT_LT(d, 6e-2);
@@ -197,15 +205,11 @@ TEST(RigidNetworks, AFloppyAggregateWithARigidCoreMatchesTheYardstick) {
   // three bonds it leaves a rigid core, and the peeled particles move as bodies held by
   // their bonds. Measured 2026-12-21: 40 steps, 3.5e-4 a from the yardstick (flexible
   // throughout: 1843 steps, 5.0e-3 a; the whole aggregate as one rigid network: 0.62 a).
-  const StoredResult ref =
-      read_stored(std::string(SHEARAGG_TEST_DATA) + "/dem/yardstick-long/reference-A25f2-monomer-8-A.json");
-  dem::DemReport rep;
-  const StoredResult r = run_case(ref.input, RunOverrides{}, &rep);
-  const double d = max_deviation(r.x, ref.x);
-  std::printf("A25 (2 floppy modes): rigid core and held bonds, %lld steps, %.2e a\n", static_cast<long long>(r.steps),
-              d);
-  EXPECT_EQ(r.bonds, ref.bonds);
-  EXPECT_EQ(rep.rigid_handovers, 0);
+  const AgainstTight a = run_default("yardstick-long/reference-A25f2-monomer-8-A.json");
+  const double d = a.deviation;
+  std::printf("A25 (2 floppy modes): rigid core and held bonds, %lld steps, %.2e a\n",
+              static_cast<long long>(a.r.steps), d);
+  EXPECT_EQ(a.rep.rigid_handovers, 0);
   EXPECT_LT(d, 1.5e-3);  // as CompactAggregatesMatchTheYardstick
 }
 
@@ -214,14 +218,10 @@ TEST(RigidNetworks, AWholeMissOfAFloppyAggregateIsCloserToTheYardstick) {
   // meeting a monomer over the whole E20 encounter (112/gammadot, a miss), against its
   // tight solution (87 870 steps). Measured 2026-12-21: 726 steps, 4.2e-3 a, 4 s; flexible
   // throughout 34 407 steps, 0.397 a, 38 s.
-  const StoredResult ref =
-      read_stored(std::string(SHEARAGG_TEST_DATA) + "/dem/yardstick-long/whole-A34f3-monomer-A.json");
-  dem::DemReport rep;
-  const StoredResult r = run_case(ref.input, RunOverrides{}, &rep);
-  const double d = max_deviation(r.x, ref.x);
-  std::printf("whole A34 (3 floppy modes) miss: %lld steps, %.2e a\n", static_cast<long long>(r.steps), d);
-  EXPECT_EQ(r.bonds, ref.bonds);
-  EXPECT_EQ(rep.rigid_handovers, 0);
+  const AgainstTight a = run_default("yardstick-long/whole-A34f3-monomer-A.json");
+  const double d = a.deviation;
+  std::printf("whole A34 (3 floppy modes) miss: %lld steps, %.2e a\n", static_cast<long long>(a.r.steps), d);
+  EXPECT_EQ(a.rep.rigid_handovers, 0);
   EXPECT_LT(d, 2e-2);  // five times the measured deviation, twenty times below the flexible integrator's
 }
 
