@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numeric>
 
 #include "contact/force_field.hpp"
@@ -116,7 +117,11 @@ namespace {
 // kMaxSingles particles are single, or the largest body has fewer than min_particles.
 constexpr int kMaxSingles = 12;
 bool network_bodies(const std::vector<Vec3>& x, const contact::ContactSet& cs, int min_particles,
-                    std::vector<std::vector<int>>& groups, std::string& why) {
+                    const std::vector<std::vector<int>>& hint, std::vector<std::vector<int>>& groups,
+                    std::string& why) {
+  std::vector<int> owner(x.size(), -1);  // the hint body of each particle
+  for (size_t h = 0; h < hint.size(); ++h)
+    for (int k : hint[h]) owner[static_cast<size_t>(k)] = static_cast<int>(h);
   std::vector<std::vector<int>> out;
   int singles = 0;
   for (const auto& comp : groups) {
@@ -144,6 +149,30 @@ bool network_bodies(const std::vector<Vec3>& x, const contact::ContactSet& cs, i
     std::vector<int> core, rest;
     for (int k : comp) (in[static_cast<size_t>(k)] ? core : rest).push_back(k);
     const int fc = core.size() >= 4 ? floppy_modes(x, core, cs) : -1;
+    if (fc != 0 && !hint.empty()) {
+      // No rigid core (rigid parts joined by too few bonds, e.g. two aggregates just
+      // stuck together): the bodies of the last rigid description, where each is still a
+      // rigid framework, are the bodies, the bonds between them constraints.
+      std::map<int, std::vector<int>> pieces;
+      std::vector<int> lone;
+      for (int k : comp) {
+        if (owner[static_cast<size_t>(k)] >= 0)
+          pieces[owner[static_cast<size_t>(k)]].push_back(k);
+        else
+          lone.push_back(k);
+      }
+      bool ok = pieces.size() > 1;
+      for (const auto& [h, piece] : pieces) ok = ok && (piece.size() == 1 || floppy_modes(x, piece, cs) == 0);
+      if (ok) {
+        for (const auto& [h, piece] : pieces) {
+          out.push_back(piece);
+          if (piece.size() == 1) ++singles;
+        }
+        for (int k : lone) out.push_back({k});
+        singles += static_cast<int>(lone.size());
+        continue;
+      }
+    }
     if (fc != 0) {
       // No rigid core: a small component (a floppy partner: a bent trimer, a chain) is
       // all single particles; a large one is left to the flexible integrator.
@@ -175,8 +204,10 @@ bool network_bodies(const std::vector<Vec3>& x, const contact::ContactSet& cs, i
 
 class RigidEngine {
  public:
-  RigidEngine(EncounterSystem& sys, const RunConfig& cfg, const DemSettings& s, TrajectoryWriter* traj, double t0)
-      : t_(t0),
+  RigidEngine(EncounterSystem& sys, const RunConfig& cfg, const DemSettings& s, TrajectoryWriter* traj, double t0,
+              const std::vector<std::vector<int>>& hint)
+      : hint_(hint),
+        t_(t0),
         sys_(sys),
         cfg_(cfg),
         s_(s),
@@ -202,6 +233,7 @@ class RigidEngine {
       out.stopped_at = t_;
       out.reason = handover_;
       out.report = rep_;
+      out.bodies = hint_;
       return out;
     }
     double h = 1e-2;
@@ -265,6 +297,7 @@ class RigidEngine {
       rep_.rigid_handover_reason = handover_;
     }
     out.report = rep_;
+    out.bodies = hint_;
     return out;
   }
 
@@ -276,7 +309,7 @@ class RigidEngine {
       // Population A: rigid bodies (and bonds between them as constraints) where that
       // holds, checked before the far field is inverted.
       std::string why;
-      if (!network_bodies(x, contacts_, s_.rigid_network_min_particles, groups_, why)) {
+      if (!network_bodies(x, contacts_, s_.rigid_network_min_particles, hint_, groups_, why)) {
         handover_ = why;
         stopped_x_ = x;
         return;
@@ -329,8 +362,10 @@ class RigidEngine {
       if (qr.rank() < C.rows()) {
         handover_ = "the bonds between rigid bodies are not independent constraints";
         stopped_x_ = x;
+        return;
       }
     }
+    hint_ = groups_;  // valid bodies: the hint of the next rigid description
   }
 
   // Population A: false (and the hand-over reason set) when a pair of different bodies is
@@ -915,6 +950,7 @@ class RigidEngine {
   // or beyond half the pull-off gap, is outside the linear regime of the monitor.
   static constexpr double kMinBondGap = -0.005;
 
+  std::vector<std::vector<int>> hint_;  // population A: the bodies of the last rigid description
   double t_ = 0;
   EncounterSystem& sys_;
   const RunConfig& cfg_;
@@ -969,7 +1005,7 @@ bool NetworkResume::operator()(double t, const std::vector<Vec3>& x, const conta
     checked_ = true;
     auto groups = components(n, cs);
     std::string why;
-    rigid_ = network_bodies(x, cs, min_particles_, groups, why);
+    rigid_ = network_bodies(x, cs, min_particles_, hint_, groups, why);
     body_of_.assign(static_cast<size_t>(n), 0);
     for (size_t g = 0; g < groups.size(); ++g)
       for (int k : groups[g]) body_of_[k] = static_cast<int>(g);
@@ -982,8 +1018,8 @@ bool NetworkResume::operator()(double t, const std::vector<Vec3>& x, const conta
 }
 
 RigidRun simulate_rigid(EncounterSystem& sys, double t0, double duration, const RunConfig& cfg, const DemSettings& s,
-                        TrajectoryWriter* traj) {
-  RigidEngine e(sys, cfg, s, traj, t0);
+                        TrajectoryWriter* traj, const std::vector<std::vector<int>>& hint) {
+  RigidEngine e(sys, cfg, s, traj, t0, hint);
   return e.run(duration);
 }
 

@@ -57,6 +57,9 @@ struct RigidRun {
   DemReport report;
   double stopped_at = -1;  // internal time of the hand-over to the flexible integrator; -1: none
   std::string reason;      // why it was handed over
+  // Population A: the bodies of the last valid rigid description (particle indices),
+  // the hint for the next one (NetworkResume, simulate_rigid).
+  std::vector<std::vector<int>> bodies;
 };
 
 // Floppy modes of the framework of centres of `group` (indices into x) joined by the
@@ -72,13 +75,16 @@ int floppy_modes(const std::vector<Vec3>& x, const std::vector<int>& group, cons
 // within `gap` (units of a). The rigidity is recomputed only when the graph changes.
 class NetworkResume {
  public:
-  NetworkResume(double gap, double settle, int min_particles)
-      : gap_(gap), settle_(settle), min_particles_(min_particles) {}
+  // hint: the bodies of the last rigid description (RigidRun::bodies), used where a
+  // cluster has no rigid core but is made of them.
+  NetworkResume(double gap, double settle, int min_particles, std::vector<std::vector<int>> hint = {})
+      : gap_(gap), settle_(settle), min_particles_(min_particles), hint_(std::move(hint)) {}
   bool operator()(double t, const std::vector<Vec3>& x, const contact::ContactSet& cs);
 
  private:
   double gap_, settle_, changed_at_ = -1e300;
   int min_particles_;
+  std::vector<std::vector<int>> hint_;
   bool checked_ = false, rigid_ = false;
   std::vector<std::pair<int, int>> graph_;  // the contact pairs at the last rigidity check
   std::vector<int> body_of_;
@@ -87,7 +93,8 @@ class NetworkResume {
 // Simulates from internal time t0 to `duration` or to the hand-over; updates sys
 // (positions, bonds with spring states) in place. Error(Usage) for a population
 // without springs.
+// hint: population A, the bodies of the last rigid description (RigidRun::bodies).
 RigidRun simulate_rigid(EncounterSystem& sys, double t0, double duration, const RunConfig& cfg, const DemSettings& s,
-                        TrajectoryWriter* traj);
+                        TrajectoryWriter* traj, const std::vector<std::vector<int>>& hint = {});
 
 }  // namespace shearagg::dem

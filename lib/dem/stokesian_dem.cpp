@@ -96,8 +96,10 @@ DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, 
     constexpr double kFirstWindow = 0.5, kFirstWindowA = 0.1, kMinRigid = 1.0;  // 1/gammadot
     double t = 0, window = cfg.springs_enabled() ? kFirstWindow : kFirstWindowA;
     bool first = true;
+    std::vector<std::vector<int>> bodies;  // population A: the last valid rigid bodies
     while (t < duration * (1 - 1e-14)) {
-      const RigidRun rr = simulate_rigid(sys, t, duration, cfg, s, traj.get());
+      const RigidRun rr = simulate_rigid(sys, t, duration, cfg, s, traj.get(), bodies);
+      if (!rr.bodies.empty()) bodies = rr.bodies;
       if (!s.quiet && rr.stopped_at >= 0)
         std::fprintf(stderr, "dem-encounter: rigid clusters handed over to the flexible integrator at t = %g: %s\n",
                      rr.stopped_at, rr.reason.c_str());
@@ -117,7 +119,7 @@ DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, 
         if (rr.stopped_at - t < kMinRigid && t > 0) window = std::min(2 * window, duration);
         FlexibleState st(sys, cfg, si, traj.get(), rr.stopped_at);
         RosenbrockW integ(st, ros2_tableau());
-        NetworkResume resume(2 * s.rigid_network_gap, s.rigid_network_settle, s.rigid_network_min_particles);
+        NetworkResume resume(2 * s.rigid_network_gap, s.rigid_network_settle, s.rigid_network_min_particles, bodies);
         resume(st.t, st.x, st.contacts);  // the graph at the hand-over: its changes count from here
         const double t_min = rr.stopped_at + window;
         rep.append(run_flexible(st, integ, duration, [&](const FlexibleState& f) {

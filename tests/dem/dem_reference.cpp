@@ -2,6 +2,7 @@
 //   dem_reference golden    OUTDIR [filter]   default integrator and settings (regression)
 //   dem_reference yardstick OUTDIR [filter]   tol 1e-6, far field rebuilt at every evaluation
 //   dem_reference compare   DIR [integrator|-] [tol|-] [far_field_refresh|-] [filter] [coupling|-] [yield_tol_factor] [run_in_tol_factor]
+//   dem_reference yardstick-from-case OUTDIR CASE.json   the tight solution of a stored case's input
 //   dem_reference yardstick-from-snapshot OUTDIR SNAPSHOT AGGREGATE_ID DURATION NAME [Y]
 //       the yardstick of a population aggregate meeting a monomer (the bench's placement,
 //       bench_dem_population, or its y offset Y R_ij instead of 0.35 R_ij), over DURATION
@@ -94,6 +95,15 @@ int main(int argc, char** argv) {
       o.far_field_refresh = 0;
       o.yield_tol_factor = o.run_in_tol_factor = 1;  // the yardstick: one tight tolerance throughout
       return write(dir, {c}, o, "");
+    }
+    if (mode == "yardstick-from-case" && argc > 3) {
+      // The tight solution of the input of a stored case (positions, duration, population,
+      // name; its results are ignored): a case made by hand, e.g. two aggregates.
+      RunOverrides o;
+      o.tol = 1e-6;
+      o.far_field_refresh = 0;
+      o.yield_tol_factor = o.run_in_tol_factor = 1;  // the yardstick: one tight tolerance throughout
+      return write(dir, {read_stored(argv[3]).input}, o, "");
     }
     if (mode == "compare") {
       RunOverrides o;
