@@ -70,6 +70,7 @@ int main(int argc, char** argv) {
       o.tol = 1e-6;
       o.far_field_refresh = 0;
       o.yield_tol_factor = o.run_in_tol_factor = 1;  // the yardstick: one tight tolerance throughout
+      o.dev_flags = "norigid";                       // ... and the flexible integrator throughout
       return write(dir, mode == "yardstick" ? yardstick_cases() : golden_cases(), o, argc > 3 ? argv[3] : "");
     }
     if (mode == "yardstick-from-snapshot" && argc > 6) {
@@ -94,6 +95,7 @@ int main(int argc, char** argv) {
       o.tol = 1e-6;
       o.far_field_refresh = 0;
       o.yield_tol_factor = o.run_in_tol_factor = 1;  // the yardstick: one tight tolerance throughout
+      o.dev_flags = "norigid";                       // ... and the flexible integrator throughout
       return write(dir, {c}, o, "");
     }
     if (mode == "yardstick-from-case" && argc > 3) {
@@ -103,6 +105,7 @@ int main(int argc, char** argv) {
       o.tol = 1e-6;
       o.far_field_refresh = 0;
       o.yield_tol_factor = o.run_in_tol_factor = 1;  // the yardstick: one tight tolerance throughout
+      o.dev_flags = "norigid";                       // ... and the flexible integrator throughout
       return write(dir, {read_stored(argv[3]).input}, o, "");
     }
     if (mode == "compare") {
