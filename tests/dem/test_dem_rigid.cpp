@@ -200,6 +200,23 @@ TEST(RigidNetworks, AWholeCaptureIsCloserToTheYardstickThanTheFlexibleIntegrator
   EXPECT_LT(d, 6e-2);
 }
 
+TEST(RigidNetworks, ACaptureOfTwoAggregatesIsCloserToTheYardstickThanTheFlexibleIntegrator) {
+  // A32 and A20 of A r1 at event 400 (both rigid), the second released at (0.2, 0.1) R_ij,
+  // 140/gammadot: they stick, roll on each other (the merged cluster has no rigid core;
+  // the two bodies of before are kept, the bonds between them constraints) and form six
+  // contacts. Tight solution (flexible throughout): 110 700 steps, 20 min CPU. Measured
+  // 2026-12-21: 2460 steps, 9.1e-3 a, 4.7/gammadot flexible; flexible throughout 37 788
+  // steps, 8.9e-2 a.
+  const AgainstTight a = run_default("yardstick-long/hit-A32-A20-A.json");
+  std::printf("A32 + A20 capture: %lld steps, %.2e a, %.2f/gammadot flexible\n", static_cast<long long>(a.r.steps),
+              a.deviation, a.rep.rigid_flexible_time);
+  EXPECT_EQ(a.rep.contacts_formed, 6);
+  // 6/gammadot: with the bodies of before kept the run-ins alone are flexible (4.7);
+  // without them the stuck pair stays flexible until it is rigid as one (8.2, checked).
+  EXPECT_LT(a.rep.rigid_flexible_time, 6.0);
+  EXPECT_LT(a.deviation, 3e-2);  // three times the measured deviation, three times below the flexible one
+}
+
 TEST(RigidNetworks, AFloppyAggregateWithARigidCoreMatchesTheYardstick) {
   // A25 of the reference run has two floppy modes; peeled of its particles with fewer than
   // three bonds it leaves a rigid core, and the peeled particles move as bodies held by
