@@ -111,10 +111,14 @@ namespace {
 // one is split into its rigid core, what is left after particles with fewer than three
 // bonds inside it are peeled off one after another (a particle with one or two bonds
 // turns about them), and the peeled particles, each its own body held to the others by
-// its bonds as length constraints; a floppy component of at most four particles without
-// a rigid core (a bent trimer) is all single particles. False, with the reason, when a
-// larger floppy component has no rigid core of at least four particles, more than
-// kMaxSingles particles are single, or the largest body has fewer than min_particles.
+// its bonds as length constraints. A floppy component without a rigid core that is made
+// of bodies of `hint` (the last rigid description), each still rigid, keeps them: two
+// aggregates just stuck together. A floppy component of at most four particles without a
+// core (a bent trimer) is all single particles. Rigid bodies joined by their bonds as
+// length constraints allow exactly the motions of the whole framework that keep every
+// bond length, so every such split is exact in the rigid-bar limit. False, with the
+// reason, when a larger floppy component has none of these, more than kMaxSingles
+// particles are single, or the largest body has fewer than min_particles.
 constexpr int kMaxSingles = 12;
 bool network_bodies(const std::vector<Vec3>& x, const contact::ContactSet& cs, int min_particles,
                     const std::vector<std::vector<int>>& hint, std::vector<std::vector<int>>& groups,
