@@ -228,18 +228,7 @@ class RigidEngine {
   }
 
   RigidRun run(double duration) {
-    RigidRun out;
-    if (!handover_.empty()) {  // population A: the rigid description does not hold at the start
-      rep_.simulated_time = t_;
-      rep_.rigid_used = true;
-      rep_.rigid_handovers = 1;
-      rep_.rigid_handover_reason = handover_;
-      out.stopped_at = t_;
-      out.reason = handover_;
-      out.report = rep_;
-      out.bodies = hint_;
-      return out;
-    }
+    if (!handover_.empty()) return result();  // population A: the rigid description does not hold at the start
     double h = 1e-2;
     frame(sys_.x);
     try {
@@ -290,6 +279,12 @@ class RigidEngine {
     sys_.x = x;
     sys_.bonds.clear();
     for (const auto& c : lab.pairs()) sys_.bonds.push_back(contact::bond_from_contact(c, c.a, c.b));
+    return result();
+  }
+
+  // The report of this rigid run and where it stopped.
+  RigidRun result() {
+    RigidRun out;
     rep_.simulated_time = t_;
     rep_.rigid_used = true;
     rep_.rigid_max_load_ratio = max_ratio_;
