@@ -220,8 +220,7 @@ class RigidEngine {
         hydro_(dem_hydro_params(cfg)),
         traj_(traj),
         n_(sys.size()),
-        network_(!model_.springs),
-        network_gap_(s.rigid_network_gap) {
+        network_(!model_.springs) {
     contact::add_bonds(contacts_, sys.bonds, 0, model_);
     event_tol_ = s_.event_tol > 0 ? s_.event_tol : 0.1 * model_.z0;
     set_bodies(sys.x);
@@ -368,14 +367,16 @@ class RigidEngine {
   }
 
   // Population A: false (and the hand-over reason set) when a pair of different bodies is
-  // within network_gap_, where the approach is left to the flexible integrator.
+  // within DemSettings::rigid_network_gap, where the approach is left to the flexible
+  // integrator (van der Waals and lubrication make the contact run-in stiff for an
+  // explicit method, and the bond that forms leaves the merged cluster floppy).
   bool network_gaps_ok(const std::vector<Vec3>& x) {
     for (const auto& [a, b] : cross_) {
       const double g = (x[b] - x[a]).norm() - 2.0;
-      if (g < network_gap_) {
+      if (g < s_.rigid_network_gap) {
         char buf[160];
         std::snprintf(buf, sizeof buf, "particles %d and %d of different clusters within %.3g a (gap %.3g a)", a, b,
-                      network_gap_, g);
+                      s_.rigid_network_gap, g);
         handover_ = buf;
         return false;
       }
@@ -982,11 +983,6 @@ class RigidEngine {
   // Population A (no springs): bodies are rigid frameworks of centres whose spheres spin
   // freely; axis_[g] the body-frame axis of a body of collinear centres (else zero).
   bool network_ = false;
-  // Population A: a pair of different bodies closer than this (units of a;
-  // DemSettings::rigid_network_gap) hands the encounter over to the flexible integrator:
-  // van der Waals and lubrication make the contact run-in stiff for an explicit method,
-  // and the bond that forms leaves the merged cluster floppy.
-  double network_gap_ = 0;
   std::vector<Vec3> axis_;
   std::vector<Vec3> stopped_x_;  // positions at a hand-over decided in set_bodies
 };
