@@ -23,6 +23,7 @@
 #include <string>
 
 #include "contact/force_field.hpp"
+#include "dem/rigid_clusters.hpp"
 #include "dem/stokesian_dem.hpp"
 #include "hydro/rigid_bodies.hpp"
 #include "hydro/stokesian_system.hpp"
@@ -165,26 +166,11 @@ int run(int argc, char** argv) {
     for (int l = 0; l < Nf; ++l) o.free[l] += dt * U[l];
     return o;
   };
-  // Floppy modes of the network: 3 N0 - 6 minus the rank of its rigidity matrix (one row
-  // n_ab^T (x_b) - n_ab^T (x_a) per bond). The model assumes none.
-  int floppy = 0;
-  {
-    std::vector<std::pair<int, int>> bonds;
-    for (const auto& c : cs.pairs())
-      if (c.a < N0 && c.b < N0) bonds.emplace_back(c.a, c.b);
-    MatX Mr = MatX::Zero(static_cast<Eigen::Index>(bonds.size()), 3 * N0);
-    for (size_t r = 0; r < bonds.size(); ++r) {
-      const auto [a, b] = bonds[r];
-      const Vec3 n = (sys.x[b] - sys.x[a]).normalized();
-      Mr.block<1, 3>(static_cast<Eigen::Index>(r), 3 * b) = n.transpose();
-      Mr.block<1, 3>(static_cast<Eigen::Index>(r), 3 * a) = -n.transpose();
-    }
-    if (N0 >= 3 && !bonds.empty()) {
-      Eigen::ColPivHouseholderQR<MatX> qr(Mr);
-      qr.setThreshold(1e-8);
-      floppy = 3 * N0 - 6 - static_cast<int>(qr.rank());
-    }
-  }
+  // Floppy modes of the network (dem::floppy_modes, the rank of its rigidity matrix). The
+  // model assumes none.
+  std::vector<int> network(N0);
+  for (int k = 0; k < N0; ++k) network[k] = k;
+  const int floppy = dem::floppy_modes(sys.x, network, cs);
   std::printf("%s: network of %d particles, %d floppy modes\n", ref.input.name.c_str(), N0, floppy);
   std::fflush(stdout);
   const double T = ref.input.duration;
