@@ -116,8 +116,9 @@ def t_dryrun(c):
                            capture_output=True, text=True)
         check(q.returncode == 0, f"population-update rejects the workflow's run config: {q.stderr}")
     ref_cfg = yaml.safe_load(open(ref))
-    check(ref_cfg["realizations"] == 3 and ref_cfg["events"] >= 600, "reference: 3 realizations, >= 600 events")
-    n_seg = math.ceil(ref_cfg["events"] / ref_cfg["segment_events"])
+    ref_events = [events_of(ref_cfg, v) for v in variant_names(ref_cfg)]
+    check(ref_cfg["realizations"] == 3 and min(ref_events) >= 600, "reference: 3 realizations, >= 600 events")
+    n_seg = math.ceil(max(ref_events) / ref_cfg["segment_events"])
     check(n_seg < 480 // 2, f"reference chain of {n_seg} segments is too close to Snakemake's recursion limit")
 
 
@@ -185,8 +186,14 @@ def same_data(a, b):
     return True
 
 
-def expected_bounds(cfg):
-    ev, seg, an = cfg["events"], cfg["segment_events"], cfg.get("analysis", {})
+def events_of(cfg, variant=None):
+    """Events of a variant's realizations: its own `events`, else the run's."""
+    v = (cfg.get("variants") or {}).get(variant) or {}
+    return v.get("events", cfg["events"])
+
+
+def expected_bounds(cfg, variant=None):
+    ev, seg, an = events_of(cfg, variant), cfg["segment_events"], cfg.get("analysis", {})
     se = an.get("sample_every", 100)
     ar = an.get("ar_event", 600)
     ar = ev if ar is None or ar > ev else ar
@@ -206,7 +213,6 @@ def population_of(cfg, name):
 def check_run(c, d, cfg):
     run = os.path.join(d, "results", cfg["run"])
     pops, nreal = variant_names(cfg), cfg["realizations"]
-    bounds, samples = expected_bounds(cfg)
     n0 = cfg["model"]["system"]["n0"]
     # 1. Everything declared exists, nothing is left to do.
     p = c.smk(d, cfg["_path"], ["-n"])
@@ -238,13 +244,15 @@ def check_run(c, d, cfg):
     check(not leftovers, f"temporary files left behind: {leftovers[:3]}")
     # 2-3. History consistent with the snapshots, particles conserved.
     for pop in pops:
+        bounds, samples = expected_bounds(cfg, pop)
+        ev = events_of(cfg, pop)
         for k in range(nreal):
             rd = os.path.join(run, pop, f"r{k}")
-            final = snapshot_data(os.path.join(rd, "snapshots", f"e{cfg['events']:07d}.h5"))
+            final = snapshot_data(os.path.join(rd, "snapshots", f"e{ev:07d}.h5"))
             fh = {c_: final[f"history/{c_}"] for c_ in ("event_index", "time", "n_aggregates", "mean_size",
                                                           "n_doublings", "d32", "outcome")}
-            check(list(fh["event_index"]) == list(range(-1, cfg["events"])),
-                  f"{pop} r{k}: final history event_index is not -1..{cfg['events'] - 1}")
+            check(list(fh["event_index"]) == list(range(-1, ev)),
+                  f"{pop} r{k}: final history event_index is not -1..{ev - 1}")
             check(np.all(np.diff(fh["time"]) > 0), f"{pop} r{k}: history time not increasing")
             for b in bounds:
                 sp = os.path.join(rd, "snapshots", f"e{b:07d}.h5")
@@ -267,7 +275,7 @@ def check_run(c, d, cfg):
                       f"{sp}: mean_size * n_aggregates != particles")
                 check(fh["n_doublings"][b] == nd, f"{sp}: n_doublings differs from the history")
             hist = open(os.path.join(rd, "history.csv")).read().splitlines()
-            check(len(hist) == cfg["events"] + 2, f"{rd}/history.csv has {len(hist)} lines")
+            check(len(hist) == ev + 2, f"{rd}/history.csv has {len(hist)} lines")
             last = dict(zip(hist[0].split(","), hist[-1].split(",")))
             check(float(last["time_s"]) == fh["time"][-1] and float(last["mean_size"]) == fh["mean_size"][-1],
                   f"{rd}/history.csv last row differs from the final snapshot")
@@ -302,7 +310,7 @@ def check_run(c, d, cfg):
         check(val(r["final_d32_a"]["mean"], "final_d32_a") >= 2 * (1 - 1e-12), f"summary {pop}: d32 < 2a")
         fr = val(r["final_monomer_plus_dimer_fraction"]["mean"], "monomer_plus_dimer")
         check(0 <= fr <= 1, f"summary {pop}: monomer + dimer fraction {fr}")
-        check(r["events_simulated"] == [cfg["events"]] * nreal, f"summary {pop}: events {r['events_simulated']}")
+        check(r["events_simulated"] == [events_of(cfg, pop)] * nreal, f"summary {pop}: events {r['events_simulated']}")
         f = r["fractal"]
         df, kf = val(f["d_f"], "fractal.d_f"), val(f["k_f"], "fractal.k_f")
         # A mass-size exponent lies between a straight chain (1) and a compact cluster (3); tiny
@@ -321,10 +329,12 @@ def check_run(c, d, cfg):
             check(0 <= val(ar["fraction_above_threshold"], "ar.fraction") <= 1, f"{pop}: AR fraction")
         w = r["wall_time_s"]
         check(all(x > 0 for x in w["per_realization"]), f"{pop}: wall time not positive")
-        check(w["segments_per_realization"] == [len(bounds) - 1] * nreal, f"{pop}: segments per realization")
+        check(w["segments_per_realization"] == [len(expected_bounds(cfg, pop)[0]) - 1] * nreal,
+              f"{pop}: segments per realization")
     check_sample_sizes(run, cfg, s, html)
     check_movies(run, cfg, html)
-    print(f"  checked {run}: {len(files)} declared files, {len(bounds) - 1} segments x {len(pops) * nreal} chains")
+    nseg = sum(len(expected_bounds(cfg, p)[0]) - 1 for p in pops) * nreal
+    print(f"  checked {run}: {len(files)} declared files, {nseg} segments in {len(pops) * nreal} chains")
 
 
 SHAPE = ("P", "n_bonds", "Rg_a", "a1_a", "a2_a", "a3_a")
@@ -353,14 +363,13 @@ def check_sample_sizes(run, cfg, s, html):
     check(s["format_version"] == 3, f"summary format_version {s['format_version']}")
     check(s["samples"]["min_distinct_aggregates"] == min_s and s["samples"]["min_realizations"] == min_r,
           f"summary samples: {s['samples']}")
-    bounds, samples = expected_bounds(cfg)
-    ev = cfg["events"]
-    ar_ev = an.get("ar_event", 600)
-    ar_ev = ev if ar_ev is None or ar_ev > ev else ar_ev
-    fe = an.get("fractal_every", 100)
-    fr_events = list(range(fe, ev + 1, fe)) or [ev]
     flagged, n_few_cells, n_cells = [], 0, 0
     for pop, r in s["variants"].items():
+        ev = events_of(cfg, pop)
+        ar_ev = an.get("ar_event", 600)
+        ar_ev = ev if ar_ev is None or ar_ev > ev else ar_ev
+        fe = an.get("fractal_every", 100)
+        fr_events = list(range(fe, ev + 1, fe)) or [ev]
         morph = lambda n: [os.path.join(run, pop, f"r{k}", "morphology", f"e{n:07d}.csv")  # noqa: E731
                            for k in range(cfg["realizations"])]
         nreal = cfg["realizations"]
@@ -422,7 +431,7 @@ def check_movies(run, cfg, html):
         check(m["reproduced"] and m["outcome_again"] == m["outcome_in_run"],
               f"{v}: the re-run encounter's outcome {m['outcome_again']} is not the run's {m['outcome_in_run']}")
         check(sum(m["sizes"]) <= mov.get("max_particles", 40), f"{v}: chosen pair larger than max_particles")
-        check(m["event"] in expected_bounds(cfg)[0][:-1], f"{v}: event {m['event']} has no stored input snapshot")
+        check(m["event"] in expected_bounds(cfg, v)[0][:-1], f"{v}: event {m['event']} has no stored input snapshot")
         with open(os.path.join(d, m["movie"]), "rb") as f:
             head = f.read(16)
         check(head[magic[0]:magic[0] + len(magic[1])] == magic[1], f"{v}: {m['movie']} is not a {fmt}")
@@ -557,7 +566,7 @@ def compare_runs(da, db, cfg, what):
         for k in range(cfg["realizations"]):
             chain = os.path.join(pop, f"r{k}")
             snaps = sorted(glob.glob(os.path.join(ra, chain, "snapshots", "*.h5")))
-            check(len(snaps) == len(expected_bounds(cfg)[0]), f"{what}: {chain} has {len(snaps)} snapshots")
+            check(len(snaps) == len(expected_bounds(cfg, pop)[0]), f"{what}: {chain} has {len(snaps)} snapshots")
             for sp in snaps:
                 other = sp.replace(ra, rb)
                 check(os.path.exists(other), f"{other} is missing")
@@ -748,7 +757,7 @@ def t_clone(c):
     planned = planned_chain_jobs(p.stdout)
     check(planned and not planned & done_jobs, f"the dry run in the clone plans committed jobs again: "
                                               f"{sorted(planned & done_jobs)}\n{p.stdout[-3000:]}")
-    all_segments = {("segment", v, 0, b) for v in variant_names(cfg) for b in expected_bounds(cfg)[0][1:]}
+    all_segments = {("segment", v, 0, b) for v in variant_names(cfg) for b in expected_bounds(cfg, v)[0][1:]}
     check(planned == all_segments - done_jobs, f"the dry run plans {sorted(planned)}, expected the "
                                                f"segments not committed {sorted(all_segments - done_jobs)}")
     check("restored the modification-time order" in p.stdout + p.stderr, "the workflow does not say it repaired times")
@@ -811,8 +820,8 @@ def t_clone(c):
 
 # ---------------------------------------------------------------- variants
 def t_variants(c):
-    """tiny_variants.yaml: A, and B at 5 and 10 1/s. Every output as in e2e, for every
-    variant; the two B variants share their seed, and with the ballistic resolver (geometry
+    """tiny_variants.yaml: A (its own 30 events), and B at 5 and 10 1/s (60 events). Every
+    output as in e2e, for every variant; the two B variants share their seed, and with the ballistic resolver (geometry
     only) the same random streams give the same events in gammadot t: the histories agree
     event by event, and the times in s differ by the ratio of the shear rates."""
     d = c.fresh("variants")
@@ -840,6 +849,11 @@ def t_variants(c):
     s = json.load(open(os.path.join(run, "summary.json")))
     check({v: r["population"] for v, r in s["variants"].items()} == {"A": "A", "B_5": "B", "B_10": "B"},
           "summary: variants and their populations")
+    # A's own length: its chain ends at 30 (check_run checked its files), and the summary's
+    # AR sample (ar_event null = the last event) is at each variant's own last event.
+    check(not os.path.exists(os.path.join(run, "A", "r0", "snapshots", "e0000060.h5")), "A ran past its 30 events")
+    check({v: r["aspect_ratio"]["event"] for v, r in s["variants"].items()} == {"A": 30, "B_5": 60, "B_10": 60},
+          "summary: the AR events are not the variants' own last events")
     html = open(os.path.join(run, "report.html"), encoding="utf-8").read()
     check(all(f"<td>{v}</td>" in html for v in variant_names(cfg)), "report.html does not list every variant")
     print("  3 variants: outputs complete; B at 5 and 10 1/s: same events, time scaled by 2")

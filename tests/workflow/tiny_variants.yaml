@@ -1,8 +1,9 @@
 # Variants test (test_workflow.py variants): population A, and B at two shear rates
-# (B_10 has the default 10 1/s), the ballistic resolver, one realization each.
+# (B_10 has the default 10 1/s), the ballistic resolver, one realization each. A runs
+# for its own number of events (30; the B variants the run's 60).
 run: tiny_variants
 variants:
-  A: {population: A}
+  A: {population: A, events: 30}
   B_5: {population: B, model: {system: {shear_rate: 5.0}}}
   B_10: {population: B}
 realizations: 1

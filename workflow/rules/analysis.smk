@@ -3,7 +3,7 @@
 
 rule history:
     input:
-        lambda w: snapshot(w.population, w.k, EVENTS),
+        lambda w: snapshot(w.population, w.k, PLAN[w.population]["events"]),
     output:
         os.path.join(RUN_DIR, "{population}", "r{k}", "history.csv"),
     params:
@@ -50,12 +50,12 @@ rule morphology:
 
 rule fractal_fit:
     input:
-        lambda w: [morph_csv(w.population, k, n) for k in REALS for n in FRACTAL_EVENTS],
+        lambda w: [morph_csv(w.population, k, n) for k in REALS for n in PLAN[w.population]["fractal"]],
     output:
         os.path.join(RUN_DIR, "{population}", "fractal_fit.json"),
     params:
         min_size=AN["fractal_min_size"],
-        every=FRACTAL_EVERY,
+        every=lambda w: PLAN[w.population]["fractal_every"],
         boot=AN["fractal_bootstrap"],
     log:
         logfile("fractal_fit/{population}.log"),

@@ -122,14 +122,19 @@ RUN_DIR = os.path.join(config["results_dir"], RUN)
 # The variants of the study (docs/workflow.md): name -> population and model overrides.
 # Without `variants`, one per population, named after it. POPS are their names (the
 # {population} wildcard and the folder <run>/<name>/ of each).
+# A variant may set its own `events` (a run length per variant: e.g. the reference run's A
+# reaches its time range long before B); the others run the run's `events`.
 if config.get("variants"):
-    VARIANTS = {n: {"population": v["population"], "model": v.get("model", {})} for n, v in config["variants"].items()}
+    VARIANTS = {
+        n: {"population": v["population"], "model": v.get("model", {}), "events": int(v.get("events", config["events"]))}
+        for n, v in config["variants"].items()
+    }
 else:
-    VARIANTS = {p: {"population": p, "model": {}} for p in config["populations"]}
+    VARIANTS = {p: {"population": p, "model": {}, "events": int(config["events"])} for p in config["populations"]}
 POPS = list(VARIANTS)
 NREAL = int(config["realizations"])
 REALS = list(range(NREAL))
-EVENTS = int(config["events"])
+EVENTS_OF = {v: VARIANTS[v]["events"] for v in POPS}
 SEG = int(config["segment_events"])
 AN = config["analysis"]
 RES = config["resources"]
@@ -148,7 +153,12 @@ os.environ["SHEARAGG_PYTHON"] = PY
 os.environ["SHEARAGG_SCRIPTS"] = SCRIPTS
 _KEEP = "1" if config["keep_encounters"] else "0"
 os.environ["SHEARAGG_KEEP_ENCOUNTERS"] = _KEEP
-os.environ["SHEARAGG_TOTAL_EVENTS"] = str(EVENTS)
+# One number when every variant runs as long, else "name=events,..." (run_segment.py).
+os.environ["SHEARAGG_TOTAL_EVENTS"] = (
+    str(EVENTS_OF[POPS[0]])
+    if len(set(EVENTS_OF.values())) == 1
+    else ",".join(f"{v}={n}" for v, n in EVENTS_OF.items())
+)
 
 
 envvars:
@@ -181,32 +191,45 @@ def run_config_doc(variant, k):
 
 
 # ------------------------------------------------------------------ segment plan
-def _final_or(value):
-    return EVENTS if value is None or value > EVENTS else int(value)
-
-
-AR_EVENT = _final_or(AN["ar_event"])
-SAMPLE_EVENTS = sorted(
-    set(range(AN["sample_every"], EVENTS + 1, AN["sample_every"])) | {EVENTS, AR_EVENT}
-)
+# Per variant (its own `events`): the final event, the AR event, the sampling and fitting
+# events and the segment boundaries. PREV_OF[v][b] is the start of the segment ending at b.
 if AN["fractal_every"] % AN["sample_every"] != 0:
     _config_error(
         "analysis.fractal_every",
         f"{AN['fractal_every']} must be a multiple of analysis.sample_every ({AN['sample_every']})",
     )
-FRACTAL_EVENTS = list(range(AN["fractal_every"], EVENTS + 1, AN["fractal_every"]))
-FRACTAL_EVERY = AN["fractal_every"]
-if not FRACTAL_EVENTS:  # fewer events than fractal_every: fit the last snapshot only
-    FRACTAL_EVENTS, FRACTAL_EVERY = [EVENTS], 0
-BOUNDS = sorted(set(range(0, EVENTS + 1, SEG)) | {EVENTS} | set(SAMPLE_EVENTS))
-PREV = {b: a for a, b in zip(BOUNDS[:-1], BOUNDS[1:])}
-if len(PREV) > config["max_segments"]:
-    _config_error(
-        "segment_events",
-        f"{len(PREV)} segments per realization exceed max_segments = {config['max_segments']} "
-        "(Snakemake 7.21 overflows its recursion on chains of ~480 dependent jobs); "
-        "raise segment_events",
-    )
+
+
+def _plan(events, name):
+    ar = events if AN["ar_event"] is None or AN["ar_event"] > events else int(AN["ar_event"])
+    samples = sorted(set(range(AN["sample_every"], events + 1, AN["sample_every"])) | {events, ar})
+    fractal = list(range(AN["fractal_every"], events + 1, AN["fractal_every"]))
+    every = AN["fractal_every"]
+    if not fractal:  # fewer events than fractal_every: fit the last snapshot only
+        fractal, every = [events], 0
+    bounds = sorted(set(range(0, events + 1, SEG)) | {events} | set(samples))
+    prev = {b: a for a, b in zip(bounds[:-1], bounds[1:])}
+    if len(prev) > config["max_segments"]:
+        _config_error(
+            "segment_events",
+            f"{len(prev)} segments per realization of {name} exceed max_segments = {config['max_segments']} "
+            "(Snakemake 7.21 overflows its recursion on chains of ~480 dependent jobs); "
+            "raise segment_events",
+        )
+    return {"events": events, "ar": ar, "samples": samples, "fractal": fractal, "fractal_every": every,
+            "bounds": bounds, "prev": prev}
+
+
+PLAN = {v: _plan(EVENTS_OF[v], v) for v in POPS}
+
+
+def _per_variant_arg(key):
+    """One number when every variant has the same, else 'name=number ...' (wfdata.per_variant)."""
+    values = {v: PLAN[v][key] for v in POPS}
+    if len(set(values.values())) == 1:
+        return str(values[POPS[0]])
+    return " ".join(f"{v}={n}" for v, n in values.items())
+
 
 # Movies (docs/workflow.md "Movies"): the variants whose resolver writes a trajectory.
 MOV = config["movies"]
@@ -277,12 +300,16 @@ def logfile(name):
 
 def segment_start(wildcards):
     end = int(wildcards.end)
-    if end not in PREV:
+    if wildcards.population not in PLAN:
+        raise WorkflowError(f"'{wildcards.population}' is not a variant of run '{RUN}' (variants: {', '.join(POPS)})")
+    plan = PLAN[wildcards.population]
+    if end not in plan["prev"]:
         raise WorkflowError(
             f"{snapshot(wildcards.population, wildcards.k, end)}: event {end} is not a segment boundary "
-            f"of run '{RUN}' (boundaries: {BOUNDS[:5]} ... {BOUNDS[-1]})"
+            f"of variant {wildcards.population} of run '{RUN}' "
+            f"(boundaries: {plan['bounds'][:5]} ... {plan['bounds'][-1]})"
         )
-    return PREV[end]
+    return plan["prev"][end]
 
 
 def segment_runtime(wildcards):
@@ -295,8 +322,17 @@ def _histories(w=None):
     return [os.path.join(rdir(p, k), "history.csv") for p, k in all_runs()]
 
 
-def _morph_at(n):
-    return [morph_csv(p, k, n) for p, k in all_runs()]
+def _morph_at(key):
+    """The morphology tables of every chain at its variant's event `key` of PLAN (final: 'events')."""
+    return [morph_csv(p, k, PLAN[p][key]) for p, k in all_runs()]
+
+
+def _fractal_morph():
+    return [morph_csv(p, k, n) for p, k in all_runs() for n in PLAN[p]["fractal"]]
+
+
+def _finals():
+    return [snapshot(p, k, PLAN[p]["events"]) for p, k in all_runs()]
 
 
 def figure_inputs(w):
@@ -304,14 +340,14 @@ def figure_inputs(w):
     if f in ("fig1_mean_size", "fig2_monomer_dimer_fractions", "fig3_sauter_diameter"):
         return {"histories": _histories()}
     if f == "fig4_aggregate_pictures":
-        return {"morph": _morph_at(EVENTS), "snapshots": [snapshot(p, k, EVENTS) for p, k in all_runs()]}
+        return {"morph": _morph_at("events"), "snapshots": _finals()}
     if f in ("fig5_coordination", "fig6_trimer_angle"):
-        return {"morph": _morph_at(EVENTS)}
+        return {"morph": _morph_at("events")}
     if f == "fig7_aspect_ratio":
-        return {"morph": _morph_at(AR_EVENT)}
+        return {"morph": _morph_at("ar")}
     if f == "fig8_mass_size":
         return {
-            "morph": [m for n in FRACTAL_EVENTS for m in _morph_at(n)],
+            "morph": _fractal_morph(),
             "fits": [os.path.join(RUN_DIR, p, "fractal_fit.json") for p in POPS],
         }
     raise WorkflowError(f"unknown figure '{f}' (known: {', '.join(FIGURES)})")
@@ -326,7 +362,7 @@ import snakemake as _snakemake_module
 
 
 def _progress_all(w=None):
-    return [progress_file(p, k, b) for p, k in all_runs() for b in BOUNDS[1:]]
+    return [progress_file(p, k, b) for p, k in all_runs() for b in PLAN[p]["bounds"][1:]]
 
 
 # ------------------------------------------------------------------ orphaned temporaries
@@ -386,8 +422,8 @@ def _restore_committed_chains():
     _sys.path.insert(0, SCRIPTS)
     from chain_state import Chain
 
-    bounds = set(BOUNDS)
     for p, k in all_runs():
+        bounds = set(PLAN[p]["bounds"])
         rd = rdir(p, k)
         cfg_path = os.path.join(rd, "config.json")
         try:

@@ -5,8 +5,8 @@
 
 rule movie:
     input:
-        snapshots=lambda w: [snapshot(w.variant, k, b) for k in REALS for b in BOUNDS[:-1]],
-        finals=lambda w: [snapshot(w.variant, k, EVENTS) for k in REALS],
+        snapshots=lambda w: [snapshot(w.variant, k, b) for k in REALS for b in PLAN[w.variant]["bounds"][:-1]],
+        finals=lambda w: [snapshot(w.variant, k, PLAN[w.variant]["events"]) for k in REALS],
         configs=lambda w: [os.path.join(rdir(w.variant, k), "config.json") for k in REALS],
     output:
         trajectory=os.path.join(RUN_DIR, "movies", "{variant}.xdmf"),

@@ -15,9 +15,9 @@ rule figure:
         opts=" ".join(
             [
                 f"--run {RUN} --nreal {NREAL} --plot-every {AN['plot_every']}",
-                f"--final-event {EVENTS} --ar-event {AR_EVENT} --ar-min-size {AN['ar_min_size']}",
+                f"--final-event {_per_variant_arg('events')} --ar-event {_per_variant_arg('ar')} --ar-min-size {AN['ar_min_size']}",
                 f"--ar-bin-width {AN['ar_bin_width']} --fractal-min-size {AN['fractal_min_size']}",
-                "--fractal-events " + " ".join(str(n) for n in FRACTAL_EVENTS),
+                "--fractal-events " + " ".join(str(n) for n in sorted({n for v in POPS for n in PLAN[v]["fractal"]})),
                 f"--render-sizes {AN['render_sizes']}",
             ]
         ),

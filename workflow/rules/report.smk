@@ -22,17 +22,17 @@ rule workflow_config:
 rule summary:
     input:
         histories=_histories(),
-        snapshots=[snapshot(p, k, EVENTS) for p, k in all_runs()],
-        final_morph=_morph_at(EVENTS),
-        ar_morph=_morph_at(AR_EVENT),
-        fractal_morph=[m for n in FRACTAL_EVENTS for m in _morph_at(n)],
+        snapshots=_finals(),
+        final_morph=_morph_at("events"),
+        ar_morph=_morph_at("ar"),
+        fractal_morph=_fractal_morph(),
         fits=[os.path.join(RUN_DIR, p, "fractal_fit.json") for p in POPS],
         progress=_progress_all(),
     output:
         os.path.join(RUN_DIR, "summary.json"),
     params:
         opts=(
-            f"--run {RUN} --final-event {EVENTS} --ar-event {AR_EVENT} "
+            f"--run {RUN} --final-event {_per_variant_arg('events')} --ar-event {_per_variant_arg('ar')} "
             f"--ar-min-size {AN['ar_min_size']} --ar-bin-width {AN['ar_bin_width']} "
             f"--ar-threshold {AN['ar_threshold']} --fractal-min-size {AN['fractal_min_size']} "
             f"--min-samples {AN['min_samples']} --min-realizations {AN['min_realizations']}"

@@ -50,6 +50,14 @@ properties:
       required: [population]
       properties:
         population: {type: string, enum: [A, B]}
+        events:
+          type: integer
+          minimum: 1
+          maximum: 10000000
+          description: >
+            Encounter events of this variant's realizations (default: the run's `events`);
+            for variants that reach the time range of the study after different numbers of
+            events. Its segment boundaries, samples and fits follow from it.
         model:
           type: object
           description: >
@@ -80,7 +88,7 @@ properties:
     type: integer
     minimum: 1
     maximum: 10000000
-    description: Encounter events simulated per realization.
+    description: Encounter events simulated per realization (a variant may set its own).
   segment_events:
     type: integer
     minimum: 1

@@ -141,7 +141,7 @@ def fig4(a):
     for pop in pops:
         rows = []
         for k in sorted(morph[pop]):
-            t = morph[pop][k][a.final_event]
+            t = morph[pop][k][a.final_event[pop]]
             s = geo[(pop, k)]
             index = {int(i): j for j, i in enumerate(s["ids"])}
             for j in range(len(t["P"])):
@@ -202,8 +202,8 @@ def scatter_vs_P(a, column, ylabel, ttl, pmin, extra=None):
     fig, ax = plt.subplots(figsize=(5.5, 3.8))
     top = 1
     for pop in sorted(morph):
-        P = D.pooled(morph, pop, a.final_event, "P")
-        y = D.pooled(morph, pop, a.final_event, column)
+        P = D.pooled(morph, pop, a.final_event[pop], "P")
+        y = D.pooled(morph, pop, a.final_event[pop], column)
         m = (P >= pmin) & np.isfinite(y)
         if not m.any():
             continue
@@ -243,7 +243,7 @@ def fig6(a):
 # ---------------------------------------------------------------- figure 7
 def fig7(a):
     morph = D.load_morph(a.morph)
-    allv = np.concatenate([D.pooled(morph, p, a.ar_event, "AR") for p in morph])
+    allv = np.concatenate([D.pooled(morph, p, a.ar_event[p], "AR") for p in morph])
     edges = D.ar_edges(np.nanmax(allv) if allv.size else 2.0, a.ar_bin_width)
     centres = 0.5 * (edges[:-1] + edges[1:])
     fig, ax = plt.subplots(figsize=(5.5, 3.8))
@@ -254,7 +254,7 @@ def fig7(a):
         per = []
         n = 0
         for k in sorted(morph[pop]):
-            t = morph[pop][k][a.ar_event]
+            t = morph[pop][k][a.ar_event[pop]]
             v = t["AR"][t["P"] >= a.ar_min_size]
             n += len(v)
             per.append(D.histogram_fractions(v, edges))
@@ -343,8 +343,9 @@ def main():
     ap.add_argument("--snapshots", nargs="*", default=[])
     ap.add_argument("--fits", nargs="*", default=[])
     ap.add_argument("--plot-every", type=int, default=10)
-    ap.add_argument("--final-event", type=int, default=0)
-    ap.add_argument("--ar-event", type=int, default=0)
+    ap.add_argument("--final-event", nargs="+", default=["0"],
+                    help="the final event: one number, or name=number per variant")
+    ap.add_argument("--ar-event", nargs="+", default=["0"], help="the AR sampling event (as --final-event)")
     ap.add_argument("--ar-min-size", type=int, default=5)
     ap.add_argument("--ar-bin-width", type=float, default=0.25)
     ap.add_argument("--fractal-min-size", type=int, default=8)
@@ -352,6 +353,8 @@ def main():
     ap.add_argument("--render-sizes", type=int, default=3)
     a = ap.parse_args()
     try:
+        a.final_event = D.PerVariant(a.final_event, "--final-event")
+        a.ar_event = D.PerVariant(a.ar_event, "--ar-event")
         FIGS[a.figure](a)
     except (WorkflowScriptError, KeyError) as e:
         print(f"{PROG}: {a.figure}: {e}", file=sys.stderr)

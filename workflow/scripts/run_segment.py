@@ -402,8 +402,12 @@ def main():
     if a.keep_dir is None:
         keep = os.environ.get("SHEARAGG_KEEP_ENCOUNTERS", "0") == "1"
         a.keep_dir = os.path.join(rd, "encounters", f"e{a.start:07d}-e{a.end:07d}") if keep else ""
-    if a.total is None:
-        a.total = int(os.environ.get("SHEARAGG_TOTAL_EVENTS", a.end))
+    if a.total is None:  # "n", or "variant=n,..." when the variants run for different lengths
+        total = os.environ.get("SHEARAGG_TOTAL_EVENTS", str(a.end))
+        if "=" in total:
+            per = dict(w.rsplit("=", 1) for w in total.split(","))
+            total = per.get(os.path.basename(os.path.dirname(rd)), str(a.end))
+        a.total = int(total)
     if a.label is None:
         parts = rd.split(os.sep)
         a.label = " ".join(parts[-3:]) if len(parts) >= 3 else rd

@@ -96,8 +96,9 @@ def main():
     ap.add_argument("--ar-morph", nargs="+", required=True)
     ap.add_argument("--fits", nargs="+", required=True)
     ap.add_argument("--progress", nargs="+", required=True)
-    ap.add_argument("--final-event", type=int, required=True)
-    ap.add_argument("--ar-event", type=int, required=True)
+    ap.add_argument("--final-event", nargs="+", required=True,
+                    help="the final event: one number, or name=number per variant")
+    ap.add_argument("--ar-event", nargs="+", required=True, help="the AR sampling event (as --final-event)")
     ap.add_argument("--ar-min-size", type=int, required=True)
     ap.add_argument("--ar-bin-width", type=float, required=True)
     ap.add_argument("--ar-threshold", type=float, required=True)
@@ -110,6 +111,8 @@ def main():
     ap.add_argument("--min-realizations", type=int, required=True,
                     help="numbers over realizations from fewer realizations are flagged")
     a = ap.parse_args()
+    a.final_event = D.PerVariant(a.final_event, "--final-event")
+    a.ar_event = D.PerVariant(a.ar_event, "--ar-event")
 
     hists = D.load_histories(a.histories)
     fin = D.load_morph(a.final_morph)
@@ -141,7 +144,7 @@ def main():
         ks = sorted(hists[pop])
         last = {k: {c: hists[pop][k][c][-1] for c in hists[pop][k]} for k in ks}
         radius = float(snaps[(pop, ks[0])]["attrs"]["radius"])
-        fin_keys = shape_keys(fin, pop, a.final_event)
+        fin_keys = shape_keys(fin, pop, a.final_event[pop])
         n_final = n_block(sum(int(last[k]["n_aggregates"]) for k in ks), len(set(fin_keys)), len(ks))
         few_real = len(ks) < a.min_realizations
 
@@ -182,15 +185,15 @@ def main():
         if f.get("n_aggregates") is not None and f["n_aggregates"] != len(fr_keys):
             raise WorkflowScriptError(f"{pop}/fractal_fit.json: fitted on {f['n_aggregates']} aggregates, but the "
                                       f"morphology tables given have {len(fr_keys)} with P >= {a.fractal_min_size}")
-        P = D.pooled(fin, pop, a.final_event, "P")
-        res["largest_size_bins"] = size_bins(P, D.pooled(fin, pop, a.final_event, "mean_coordination"),
-                                             D.pooled(fin, pop, a.final_event, "mean_theta_deg"),
+        P = D.pooled(fin, pop, a.final_event[pop], "P")
+        res["largest_size_bins"] = size_bins(P, D.pooled(fin, pop, a.final_event[pop], "mean_coordination"),
+                                             D.pooled(fin, pop, a.final_event[pop], "mean_theta_deg"),
                                              fin_keys, a.n_largest_bins, a.min_samples, len(ks))
-        arv = D.pooled(arm, pop, a.ar_event, "AR")
-        arP = D.pooled(arm, pop, a.ar_event, "P")
+        arv = D.pooled(arm, pop, a.ar_event[pop], "AR")
+        arP = D.pooled(arm, pop, a.ar_event[pop], "P")
         arv = arv[arP >= a.ar_min_size]
-        ar_keys = shape_keys(arm, pop, a.ar_event, lambda t: np.asarray(t["P"]) >= a.ar_min_size)
-        ar = {"event": a.ar_event, "min_size": a.ar_min_size, "count": int(arv.size),
+        ar_keys = shape_keys(arm, pop, a.ar_event[pop], lambda t: np.asarray(t["P"]) >= a.ar_min_size)
+        ar = {"event": a.ar_event[pop], "min_size": a.ar_min_size, "count": int(arv.size),
               "bin_width": a.ar_bin_width, "threshold": a.ar_threshold,
               "n": n_block(arv.size, len(set(ar_keys)), len({key[0] for key in ar_keys})),
               "below_minimum": len(set(ar_keys)) < a.min_samples}
@@ -203,7 +206,7 @@ def main():
             ar["fraction_above_threshold"] = float(np.mean(arv > a.ar_threshold))
             per = []
             for k in sorted(arm[pop]):
-                t = arm[pop][k][a.ar_event]
+                t = arm[pop][k][a.ar_event[pop]]
                 v = t["AR"][t["P"] >= a.ar_min_size]
                 if v.size:
                     per.append(float(np.mean(v > a.ar_threshold)))

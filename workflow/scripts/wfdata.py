@@ -12,6 +12,39 @@ RUN_RE = re.compile(r"(?:^|/)(?P<pop>[A-Za-z][A-Za-z0-9_-]*)/r(?P<k>\d+)/")
 EVENT_RE = re.compile(r"e(?P<n>\d{7})(?:\.csv|\.stats\.json|\.h5|\.json)$")
 
 
+class PerVariant:
+    """An event count given per variant on the command line: one number for every variant
+    ("600") or one per variant ("A=600 B=1200", the workflow's form when variants run for
+    different numbers of events). ev[name] is the variant's; str(ev) labels a figure."""
+
+    def __init__(self, words, option):
+        self.default, self.values = None, {}
+        for w in words:
+            name, sep, num = w.rpartition("=")
+            try:
+                n = int(num)
+            except ValueError:
+                raise WorkflowScriptError(f"{option}: '{w}' is neither a number nor name=number") from None
+            if sep:
+                self.values[name] = n
+            else:
+                self.default = n
+        if not self.values and self.default is None:
+            raise WorkflowScriptError(f"{option}: no event count given")
+
+    def __getitem__(self, name):
+        if name in self.values:
+            return self.values[name]
+        if self.default is None:
+            raise WorkflowScriptError(f"no event count for variant '{name}' (given: {self})")
+        return self.default
+
+    def __str__(self):
+        if self.default is not None and not self.values:
+            return str(self.default)
+        return ", ".join(f"{k}: {v}" for k, v in sorted(self.values.items()))
+
+
 def run_of(path):
     """(variant, realization index) from a path .../<variant>/r<k>/..."""
     m = RUN_RE.search(path.replace("\\", "/"))
