@@ -192,7 +192,7 @@ def run_config_doc(variant, k):
 
 # ------------------------------------------------------------------ segment plan
 # Per variant (its own `events`): the final event, the AR event, the sampling and fitting
-# events and the segment boundaries. PREV_OF[v][b] is the start of the segment ending at b.
+# events and the segment boundaries. PLAN[v]["prev"][b] is the start of the segment ending at b.
 if AN["fractal_every"] % AN["sample_every"] != 0:
     _config_error(
         "analysis.fractal_every",
@@ -224,7 +224,7 @@ PLAN = {v: _plan(EVENTS_OF[v], v) for v in POPS}
 
 
 def _per_variant_arg(key):
-    """One number when every variant has the same, else 'name=number ...' (wfdata.per_variant)."""
+    """One number when every variant has the same, else 'name=number ...' (wfdata.PerVariant)."""
     values = {v: PLAN[v][key] for v in POPS}
     if len(set(values.values())) == 1:
         return str(values[POPS[0]])
