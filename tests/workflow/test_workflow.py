@@ -856,7 +856,16 @@ def t_variants(c):
           "summary: the AR events are not the variants' own last events")
     html = open(os.path.join(run, "report.html"), encoding="utf-8").read()
     check(all(f"<td>{v}</td>" in html for v in variant_names(cfg)), "report.html does not list every variant")
-    print("  3 variants: outputs complete; B at 5 and 10 1/s: same events, time scaled by 2")
+    # stop_at_event: the outputs at a common earlier event from the same chains, no segment run.
+    p = c.smk(d, cfg["_path"], ["-n"], config=["stop_at_event=30"])
+    check(not any(j[0] == "segment" for j in planned_chain_jobs(p.stdout)) and "Headline numbers" in p.stdout,
+          f"stop_at_event=30 plans segments, or not the summary:\n{p.stdout[-2000:]}")
+    c.smk(d, cfg["_path"], config=["stop_at_event=30"])
+    s = json.load(open(os.path.join(run, "summary.json")))
+    check({v: r["events_simulated"] for v, r in s["variants"].items()} == {v: [30] for v in variant_names(cfg)},
+          f"stop_at_event=30: summary events {[r['events_simulated'] for r in s['variants'].values()]}")
+    print("  3 variants: outputs complete; B at 5 and 10 1/s: same events, time scaled by 2; "
+          "stop_at_event=30 remakes the outputs at event 30")
 
 
 def D_read_history(path):

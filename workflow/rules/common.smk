@@ -134,7 +134,11 @@ else:
 POPS = list(VARIANTS)
 NREAL = int(config["realizations"])
 REALS = list(range(NREAL))
-EVENTS_OF = {v: VARIANTS[v]["events"] for v in POPS}
+# stop_at_event ends every variant there at the latest: an interim analysis of a long run.
+EVENTS_OF = {
+    v: VARIANTS[v]["events"] if config["stop_at_event"] is None else min(VARIANTS[v]["events"], config["stop_at_event"])
+    for v in POPS
+}
 SEG = int(config["segment_events"])
 AN = config["analysis"]
 RES = config["resources"]

@@ -104,6 +104,14 @@ properties:
       Keep the per-event files (event JSON, encounter HDF5, intermediate snapshots, DEM log)
       of every segment under <pop>/r<k>/encounters/ (for debugging). false = delete them once
       the segment's snapshot is written.
+  stop_at_event:
+    type: [integer, "null"]
+    minimum: 1
+    default: null
+    description: >
+      Ends every variant at this event at the latest (its own length if shorter): the
+      outputs of a long run at an earlier common event, an interim analysis from the
+      same chains (e.g. --config stop_at_event=600). null = each variant's full length.
   max_segments:
     type: integer
     minimum: 1
