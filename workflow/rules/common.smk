@@ -427,7 +427,8 @@ def _restore_committed_chains():
     from chain_state import Chain
 
     for p, k in all_runs():
-        bounds = set(PLAN[p]["bounds"])
+        # The chain's full plan as well: with stop_at_event its later committed segments verify too.
+        bounds = set(PLAN[p]["bounds"]) | set(_plan(VARIANTS[p]["events"], p)["bounds"])
         rd = rdir(p, k)
         cfg_path = os.path.join(rd, "config.json")
         try:
