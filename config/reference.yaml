@@ -2,7 +2,8 @@
 # Each chain runs to the AR sample at 600 events and on to gammadot t = 40 000, whichever
 # comes later (docs/workflow.md, "Run length of the reference run"): A reaches 40 000 near
 # event 565-620 (its doubling cycles: ~200 events, 13 700-17 100 in gammadot t), so its
-# chains run 700; B, whose cycles are longer, needs ~1000-1200 (measured on its chains at
+# chains run 650 (A r0 and A r2 pass 40 000 before event 600, A r1 is the late one: raise
+# this by 50 if it falls short; committed segments stay valid); B, whose cycles are longer, needs ~1000-1200 (measured on its chains at
 # event 500), so it runs the run's 1200. Segments of 50 events.
 run: reference
 variants:                 # name: population model + model overrides (docs/workflow.md)
@@ -13,7 +14,7 @@ variants:                 # name: population model + model overrides (docs/workf
   # so the exact coupling rebuilds it about once per encounter either way). B runs the
   # defaults (reused far field, f 0.005, the lag-corrected error estimate: docs/dem.md,
   # "The embedded solution on spring modes"); its chains were restarted on 2026-12-21.
-  A: {population: A, events: 700, model: {hydrodynamics: {far_field_coupling: exact, far_field_refresh: 0.01}}}
+  A: {population: A, events: 650, model: {hydrodynamics: {far_field_coupling: exact, far_field_refresh: 0.01}}}
   B: {population: B}
 realizations: 3
 seed_base: 20240
