@@ -113,8 +113,8 @@ namespace {
 // turns about them), and the peeled particles, each its own body held to the others by
 // its bonds as length constraints. A floppy component without a rigid core that is made
 // of bodies of `hint` (the last rigid description), each still rigid, keeps them: two
-// aggregates just stuck together. A floppy component of at most four particles without a
-// core (a bent trimer) is all single particles. Rigid bodies joined by their bonds as
+// aggregates just stuck together. A floppy component of at most kMaxSingles particles
+// without a core (a bent trimer, a small floppy partner) is all single particles. Rigid bodies joined by their bonds as
 // length constraints allow exactly the motions of the whole framework that keep every
 // bond length, so every such split is exact in the rigid-bar limit. False, with the
 // reason, when a larger floppy component has none of these, more than kMaxSingles
@@ -178,9 +178,12 @@ bool network_bodies(const std::vector<Vec3>& x, const contact::ContactSet& cs, i
       }
     }
     if (fc != 0) {
-      // No rigid core: a small component (a floppy partner: a bent trimer, a chain) is
-      // all single particles; a large one is left to the flexible integrator.
-      if (comp.size() > 4) {
+      // No rigid core: a small component (a floppy partner: a bent trimer, a chain, a
+      // small cluster on a hinge) is all single particles; a large one is left to the
+      // flexible integrator. (Up to 2026-12-22 only up to four particles: a 129-particle
+      // rigid aggregate meeting a 9-particle cluster with one floppy mode then ran
+      // flexible throughout, 490 s CPU; docs/dem.md "Rigid networks of population A".)
+      if (comp.size() > static_cast<size_t>(kMaxSingles)) {
         why = "a cluster of " + std::to_string(comp.size()) + " particles has " + std::to_string(f) + " floppy mode" +
               (f > 1 ? "s" : "") + " and no rigid core";
         return false;

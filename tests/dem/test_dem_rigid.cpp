@@ -242,6 +242,23 @@ TEST(RigidNetworks, AWholeMissOfAFloppyAggregateIsCloserToTheYardstick) {
   EXPECT_LT(d, 2e-2);  // five times the measured deviation, twenty times below the flexible integrator's
 }
 
+TEST(RigidNetworks, ASmallFloppyPartnerWithoutRigidCoreIsHeldAsSingleParticles) {
+  // A27 (rigid) of A r0 at event 600 and A9 of the same snapshot (one floppy mode, every
+  // particle with three bonds or more: no core to peel down to), A9 released at
+  // (0.5, -1.5) R_ij, 20/gammadot: it passes the larger one and leaves. Its nine
+  // particles are single bodies held by their 20 bonds as length constraints. Tight
+  // solution (flexible throughout): 15 308 steps. Measured 2026-12-22: 116 steps, 6.9e-4 a,
+  // 1.1 s; flexible throughout 5663 steps, 2.8e-2 a, 6.0 s. (Before, the rigid description
+  // took coreless floppy clusters of at most four particles: this ran flexible.)
+  const AgainstTight a = run_default("yardstick-long/floppy9-A27-pass-A.json");
+  std::printf("A27 + floppy A9 pass: %lld steps, %.2e a, %.2f/gammadot flexible\n",
+              static_cast<long long>(a.r.steps), a.deviation, a.rep.rigid_flexible_time);
+  EXPECT_EQ(a.rep.rigid_handovers, 0);
+  EXPECT_EQ(a.rep.rigid_flexible_time, 0.0);
+  // 5e-3 a: seven times the measured deviation, six times below the flexible integrator's.
+  EXPECT_LT(a.deviation, 5e-3);
+}
+
 TEST(RigidNetworks, AFloppyAggregateWithoutRigidCoreTakesTheDefaultPath) {
   // The yardstick's random 49-tree has no rigid core: the rigid description is refused at
   // the start and the encounter is the flexible implicit integrator's, to the last bit.
