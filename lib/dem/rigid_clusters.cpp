@@ -114,9 +114,10 @@ namespace {
 // its bonds as length constraints. A floppy component without a rigid core that is made
 // of bodies of `hint` (the last rigid description), each still rigid, keeps them: two
 // aggregates just stuck together. A floppy component of at most kMaxSingles particles
-// without a core (a bent trimer, a small floppy partner) is all single particles. Rigid bodies joined by their bonds as
-// length constraints allow exactly the motions of the whole framework that keep every
-// bond length, so every such split is exact in the rigid-bar limit. False, with the
+// without a core (a bent trimer, a small floppy partner) is all single particles. Rigid
+// bodies joined by their bonds as length constraints allow exactly the motions of the
+// whole framework that keep every bond length, so every such split is exact in the
+// rigid-bar limit. False, with the
 // reason, when a larger floppy component has none of these, more than kMaxSingles
 // particles are single, or the largest body has fewer than min_particles.
 constexpr int kMaxSingles = 12;
