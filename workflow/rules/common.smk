@@ -157,12 +157,15 @@ os.environ["SHEARAGG_PYTHON"] = PY
 os.environ["SHEARAGG_SCRIPTS"] = SCRIPTS
 _KEEP = "1" if config["keep_encounters"] else "0"
 os.environ["SHEARAGG_KEEP_ENCOUNTERS"] = _KEEP
-# One number when every variant runs as long, else "name=events,..." (run_segment.py).
-os.environ["SHEARAGG_TOTAL_EVENTS"] = (
-    str(EVENTS_OF[POPS[0]])
-    if len(set(EVENTS_OF.values())) == 1
-    else ",".join(f"{v}={n}" for v, n in EVENTS_OF.items())
-)
+def _one_or_each(values, sep):
+    """One number when every variant has the same, else 'name=number' per variant joined
+    by sep (read by run_segment.py and wfdata.PerVariant)."""
+    if len(set(values.values())) == 1:
+        return str(next(iter(values.values())))
+    return sep.join(f"{v}={n}" for v, n in values.items())
+
+
+os.environ["SHEARAGG_TOTAL_EVENTS"] = _one_or_each(EVENTS_OF, ",")
 
 
 envvars:
@@ -228,11 +231,8 @@ PLAN = {v: _plan(EVENTS_OF[v], v) for v in POPS}
 
 
 def _per_variant_arg(key):
-    """One number when every variant has the same, else 'name=number ...' (wfdata.PerVariant)."""
-    values = {v: PLAN[v][key] for v in POPS}
-    if len(set(values.values())) == 1:
-        return str(values[POPS[0]])
-    return " ".join(f"{v}={n}" for v, n in values.items())
+    """PLAN[v][key] of every variant as a script argument (wfdata.PerVariant)."""
+    return _one_or_each({v: PLAN[v][key] for v in POPS}, " ")
 
 
 # Movies (docs/workflow.md "Movies"): the variants whose resolver writes a trajectory.
