@@ -23,6 +23,7 @@ Exit 0 = pass, 1 = fail, 77 = skipped.
 import argparse
 import csv
 import glob
+import hashlib
 import json
 import math
 import os
@@ -661,6 +662,62 @@ def t_resume(c):
     p = c.smk(intr, cfg["_path"], ["-n", "summary"], config=["keep_encounters=True", f"bin_dir={c.bin}/"])
     check(not re.search(r"^segment\s+\d+", p.stdout, re.M), f"toggling keep_encounters reruns segments:\n{p.stdout[-2000:]}")
     print(f"  resumed run equals the uninterrupted one ({snaps} snapshots, history, tables, fit, summary)")
+    # 6) A segment stopped half-way is not resumed with other binaries: run_segment.py by hand
+    #    for events 20 -> 40 of the finished run, SIGTERM in the middle, then again with a
+    #    dem-encounter that is another file (a wrapper script: same results, another sha256).
+    #    The folder must be discarded with the message and the segment computed from its start.
+    t_other_binaries(c, cfg, ref, os.path.join(base, "other_binaries"))
+
+
+def t_other_binaries(c, cfg, ref, d):
+    rd = os.path.join(ref, "results", cfg["run"], "A", "r0")
+    os.makedirs(d)
+    other = os.path.join(d, "bin")
+    os.makedirs(other)
+    for name in ("mc-schedule", "population-update"):
+        os.symlink(os.path.join(c.bin, name), os.path.join(other, name))
+    wrap = os.path.join(other, "dem-encounter")
+    with open(wrap, "w") as f:
+        f.write(f'#!/bin/sh\nexec "{os.path.join(c.bin, "dem-encounter")}" "$@"\n')
+    os.chmod(wrap, 0o755)
+    work, out, prog, log = (os.path.join(d, x) for x in ("work", "e0000040.h5", "e0000040.json", "segment.log"))
+
+    def seg(bin_dir):
+        return [PY, os.path.join(c.src, "workflow", "scripts", "run_segment.py"), "--bin-dir", bin_dir,
+                "--config", os.path.join(rd, "config.json"), "--snapshot", os.path.join(rd, "snapshots", "e0000020.h5"),
+                "--start", "20", "--end", "40", "--out", out, "--progress", prog, "--log", log, "--work", work,
+                "--keep-dir", "", "--total", "60"]
+    p = subprocess.Popen(seg(c.bin), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    t0 = time.time()
+    while not intermediate_at_least(work, 26)():
+        if p.poll() is not None:
+            raise Fail(f"run_segment.py ended (exit {p.returncode}) before event 26: {p.stdout.read()[-2000:]}")
+        if time.time() - t0 > 300:
+            p.kill()
+            raise Fail("run_segment.py did not reach event 26 in 300 s")
+        time.sleep(0.02)
+    p.send_signal(signal.SIGTERM)
+    p.wait(timeout=120)
+    check(os.path.isdir(work) and not os.path.exists(out), "the stopped segment left no work folder or wrote its output")
+    q = subprocess.run(seg(other), capture_output=True, text=True, timeout=600)
+    check(q.returncode == 0, f"run_segment.py with the other binaries failed: {q.stdout[-2000:]}{q.stderr[-2000:]}")
+    msg = "its events were computed by other binaries (changed since: dem-encounter)"
+    check(msg in q.stdout and msg in open(log).read(), f"no word of the discarded work folder:\n{q.stdout[-2000:]}")
+    r = json.load(open(prog))
+    check(r["resumed_from_event"] is None and [t["status"] for t in r["attempts"]] == ["finished"]
+          and r["attempts"][0]["events"] == [20, 40], f"the segment was not computed from its start: {r['attempts']}")
+    check(r["tools"]["dem-encounter"]["sha256"] == sha256_file(wrap), "the record does not name the binary that ran")
+    check(same_data(snapshot_data(out), snapshot_data(os.path.join(rd, "snapshots", "e0000040.h5"))),
+          "the recomputed segment differs from the uninterrupted run")
+    print("  a half-done segment with other binaries: discarded with the message, computed from its start, same result")
+
+
+def sha256_file(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for b in iter(lambda: f.read(1 << 20), b""):
+            h.update(b)
+    return h.hexdigest()
 
 
 # ---------------------------------------------------------------- committed run, fresh clone

@@ -8,8 +8,10 @@ Every event is three calls of the shearagg executables (docs/model.md section 2 
 Every file is written atomically by the tools (temp + rename), so an intermediate
 snapshot in work/ is always complete: a segment that was interrupted resumes from
 its last intermediate snapshot (after checking that it continues the segment's start
-snapshot with the same configuration). The random stream of event n depends only on
-(seed, n), so a resumed segment gives exactly the uninterrupted result.
+snapshot with the same configuration and that the same binaries computed it; a folder
+made by other binaries is discarded, so one set of binaries computes a whole segment).
+The random stream of event n depends only on (seed, n), so a resumed segment gives
+exactly the uninterrupted result.
 
 On success the last snapshot is moved onto --out and a progress record (JSON) is
 written; the per-event files are moved to --keep-dir (if given) or deleted. On
@@ -39,6 +41,7 @@ from datetime import datetime, timezone
 from wfutil import WorkflowScriptError, atomic_path, read_snapshot, sha256, write_json
 
 PROG = "run_segment"
+TOOLS = ("mc-schedule", "dem-encounter", "population-update")
 RECORD_FORMAT, RECORD_VERSION = "shearagg-segment-record", 3  # 2: with "attempts"; 3: with the sha256 of its files
 
 
@@ -72,15 +75,24 @@ class Segment:
     def tool(self, name):
         return os.path.join(self.bin, name) if self.bin else name
 
+    def tool_path(self, name):
+        path = shutil.which(self.tool(name))
+        if path is None:
+            raise WorkflowScriptError(
+                f"cannot find {self.tool(name)} (set bin_dir in the workflow config to the folder "
+                "of the shearagg executables, e.g. build/tools)")
+        return os.path.realpath(path)
+
+    def tools_sha256(self):
+        """The identity of the code that computes the segment: the sha256 of each tool it runs."""
+        return {name: sha256(self.tool_path(name)) for name in TOOLS}
+
     def tools_record(self):
         """Which binaries computed the segment: the resolved path, the sha256 and the
         --version line of each tool it runs (docs/workflow.md, the progress record)."""
         out = {}
-        for name in ("mc-schedule", "dem-encounter", "population-update"):
-            path = shutil.which(self.tool(name))
-            if path is None:
-                raise WorkflowScriptError(f"cannot find {self.tool(name)} to record it")
-            path = os.path.realpath(path)
+        for name in TOOLS:
+            path = self.tool_path(name)
             r = subprocess.run([path, "--version"], capture_output=True, text=True, timeout=60)
             out[name] = {"path": path, "sha256": sha256(path),
                          "version": (r.stdout.strip().splitlines() or [""])[0]}
@@ -124,16 +136,16 @@ class Segment:
         self.digest = start["attrs"]["config_digest"]
         self.n0 = int(start["attrs"]["n0"])
         marker = os.path.join(a.work, "segment.json")
+        # The per-event snapshots in work/ continue the segment only if the same inputs and
+        # the same binaries made them: a segment is computed by one set of binaries from its
+        # start snapshot to its end, so that its record names the code of all its events and
+        # a rerun anywhere reproduces it (docs/workflow.md "Interrupting and resuming").
         ident = {"start": a.start, "end": a.end, "start_snapshot_sha256": sha256(a.snapshot),
-                 "config_sha256": sha256(a.config)}
+                 "config_sha256": sha256(a.config), "tools_sha256": self.tools_sha256()}
         if os.path.isdir(a.work):
-            try:
-                with open(marker, encoding="utf-8") as f:
-                    same = json.load(f) == ident
-            except (OSError, ValueError):
-                same = False
-            if not same:
-                self.say(f"discarding {a.work}: it belongs to another start snapshot or configuration")
+            why = self.foreign_work(marker, ident)
+            if why:
+                self.say(f"discarding {a.work}: {why}; the segment starts again from {a.snapshot}", console=True)
                 shutil.rmtree(a.work)
         os.makedirs(a.work, exist_ok=True)
         for tmp in glob.glob(os.path.join(a.work, ".*.tmp*")):  # a killed tool's temporary file
@@ -163,6 +175,27 @@ class Segment:
             else:
                 self.say(f"ignoring {path}: it does not continue {a.snapshot}")
         return best
+
+    @staticmethod
+    def foreign_work(marker, ident):
+        """Why the work folder whose segment.json is `marker` cannot be resumed with `ident`
+        ('' if it can)."""
+        try:
+            with open(marker, encoding="utf-8") as f:
+                old = json.load(f)
+        except (OSError, ValueError):
+            return "it has no readable segment.json"
+        if not isinstance(old, dict):
+            return "its segment.json is not an object"
+        if any(old.get(k) != ident[k] for k in ident if k != "tools_sha256"):
+            return "it belongs to another start snapshot or configuration"
+        was = old.get("tools_sha256")
+        if not isinstance(was, dict):
+            return "its events were computed by binaries that were not recorded (an older run_segment.py)"
+        changed = [n for n in TOOLS if was.get(n) != ident["tools_sha256"][n]]
+        if changed:
+            return "its events were computed by other binaries (changed since: " + ", ".join(changed) + ")"
+        return ""
 
     # -- attempts -------------------------------------------------------------
     def attempts_path(self):
@@ -330,7 +363,8 @@ class Segment:
             "inputs": {"config_sha256": self.ident["config_sha256"],
                        "start_snapshot_sha256": self.ident["start_snapshot_sha256"]},
             "snapshot_sha256": sha256(cur),
-            # the binaries that finished the segment (an earlier attempt may have run others)
+            # the binaries that computed the segment (every attempt: a work folder made by
+            # other binaries is discarded, start_state)
             "tools": self.tools_record(),
             # every event's pair sizes P_i, P_j, outcome and cost (s): the wall time per event class
             # (dem_cpu_s: user + system CPU time of dem-encounter; null for an event run before
