@@ -11,12 +11,13 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/formats.hpp"
 #include "core/version.hpp"
 
 namespace shearagg {
 
 inline void add_standard_flags(CLI::App& app) {
-  app.set_version_flag("--version", std::string("shearagg ") + kVersion + " (" + kFormatVersionNote + ")");
+  app.set_version_flag("--version", std::string("shearagg ") + kVersion + " (" + formats::version_note() + ")");
 }
 
 // An option that was renamed so that every name has one meaning across the tools

@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/formats.hpp"
 #include "core/version.hpp"
 #include "io/h5.hpp"
 
@@ -152,7 +153,7 @@ void TrajectoryWriter::write_h5(const std::string& tmp) const {
   const std::size_t n = origin_.size(), nf = time_.size();
   h5::Group root = h5::create_file(tmp);
   root.set_attr("format", "shearagg-trajectory");
-  root.set_attr("format_version", std::int64_t{1});
+  root.set_attr("format_version", formats::kTrajectory);
   root.set_attr("program", std::string("shearagg ") + kVersion);
   root.set_attr("radius", units_.length);
   root.set_attr("radius_unit", "m");

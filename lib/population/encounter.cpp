@@ -7,6 +7,7 @@
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/json_text.hpp"
+#include "core/formats.hpp"
 #include "core/version.hpp"
 
 namespace shearagg {
@@ -14,7 +15,7 @@ namespace shearagg {
 using nlohmann::json;
 
 namespace {
-constexpr int kEventFormatVersion = 1;
+constexpr std::int64_t kEventFormatVersion = formats::kEvent;  // core/formats.hpp
 // Sizes above this cannot come from a valid population (system.n0 <= 10000, and the
 // sub-volume doublings keep the number of aggregates, not their sizes, growing).
 constexpr std::int64_t kMaxEventSize = 100000000;

@@ -11,6 +11,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/json_text.hpp"
+#include "core/formats.hpp"
 #include "core/version.hpp"
 #include "io/h5.hpp"
 #include "population/encounter.hpp"
@@ -20,10 +21,8 @@ namespace shearagg {
 
 namespace {
 
-// 2: chunked datasets with Fletcher32 checksums, @content_digest, @radius_unit, @shear_rate_unit, @viscosity_unit
-constexpr std::int64_t kPopulationFormatVersion = 2;
-// 2: as the population, plus @event_digest, @config_digest
-constexpr std::int64_t kEncounterFormatVersion = 2;
+constexpr std::int64_t kPopulationFormatVersion = formats::kPopulation;  // core/formats.hpp
+constexpr std::int64_t kEncounterFormatVersion = formats::kEncounter;
 
 [[noreturn]] void bad(const std::string& where, const std::string& what) {
   fail(ErrorKind::Input, where + ": " + what);

@@ -306,6 +306,21 @@ TEST_F(BadInput, UsageErrorsAndHelp) {
   EXPECT_NE(v.out.find("shearagg"), std::string::npos);
 }
 
+TEST_F(BadInput, VersionLineNamesTheFormatsOfTheFilesWritten) {
+  // The --version line goes into every progress record of the workflow; it must name the
+  // format versions the tools actually write (it said 1 for formats at version 2).
+  const std::int64_t pop = h5::open_file(dir + "/s0.h5").attr_int("format_version");
+  const std::int64_t enc = h5::open_file(dir + "/r0.h5").attr_int("format_version");
+  const auto ev = nlohmann::json::parse(std::ifstream(dir + "/e0.json"))["format_version"].get<std::int64_t>();
+  for (const char* tool : {"mc-schedule", "dem-encounter", "population-update"}) {
+    const auto v = run_tool(tool, "--version", dir);
+    EXPECT_EQ(v.code, 0) << tool;
+    for (const std::string& want : {"population " + std::to_string(pop) + ",", "encounter " + std::to_string(enc) + ",",
+                                    "event " + std::to_string(ev) + ","})
+      EXPECT_NE(v.out.find(want), std::string::npos) << tool << ": '" << want << "' not in " << v.out;
+  }
+}
+
 // ------------------------------------------------------------ users' own aggregates
 namespace {
 
