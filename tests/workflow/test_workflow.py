@@ -672,44 +672,58 @@ def t_resume(c):
 def t_other_binaries(c, cfg, ref, d):
     rd = os.path.join(ref, "results", cfg["run"], "A", "r0")
     os.makedirs(d)
-    other = os.path.join(d, "bin")
-    os.makedirs(other)
-    for name in ("mc-schedule", "population-update"):
-        os.symlink(os.path.join(c.bin, name), os.path.join(other, name))
-    wrap = os.path.join(other, "dem-encounter")
-    with open(wrap, "w") as f:
-        f.write(f'#!/bin/sh\nexec "{os.path.join(c.bin, "dem-encounter")}" "$@"\n')
-    os.chmod(wrap, 0o755)
+    bdir = os.path.join(d, "bin")
+    os.makedirs(bdir)
+    for name in ("mc-schedule", "dem-encounter", "population-update"):
+        shutil.copy2(os.path.join(c.bin, name), os.path.join(bdir, name))
+    calls = os.path.join(d, "wrapper_calls.txt")
+    wrap = os.path.join(bdir, "dem-encounter")
     work, out, prog, log = (os.path.join(d, x) for x in ("work", "e0000040.h5", "e0000040.json", "segment.log"))
 
-    def seg(bin_dir):
-        return [PY, os.path.join(c.src, "workflow", "scripts", "run_segment.py"), "--bin-dir", bin_dir,
+    def seg():
+        return [PY, os.path.join(c.src, "workflow", "scripts", "run_segment.py"), "--bin-dir", bdir,
                 "--config", os.path.join(rd, "config.json"), "--snapshot", os.path.join(rd, "snapshots", "e0000020.h5"),
                 "--start", "20", "--end", "40", "--out", out, "--progress", prog, "--log", log, "--work", work,
                 "--keep-dir", "", "--total", "60"]
-    p = subprocess.Popen(seg(c.bin), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    t0 = time.time()
-    while not intermediate_at_least(work, 26)():
-        if p.poll() is not None:
-            raise Fail(f"run_segment.py ended (exit {p.returncode}) before event 26: {p.stdout.read()[-2000:]}")
-        if time.time() - t0 > 300:
-            p.kill()
-            raise Fail("run_segment.py did not reach event 26 in 300 s")
-        time.sleep(0.02)
+
+    def wait_for(p, n):
+        t0 = time.time()
+        while not intermediate_at_least(work, n)():
+            if p.poll() is not None:
+                raise Fail(f"run_segment.py ended (exit {p.returncode}) before event {n}: {p.stdout.read()[-2000:]}")
+            if time.time() - t0 > 300:
+                p.kill()
+                raise Fail(f"run_segment.py did not reach event {n} in 300 s")
+            time.sleep(0.02)
+
+    p = subprocess.Popen(seg(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    wait_for(p, 23)
+    # a new dem-encounter in bin_dir while the segment runs: a wrapper (same results, another
+    # sha256) that counts its calls; the running segment must not call it
+    tmp = wrap + ".new"
+    with open(tmp, "w") as f:
+        f.write(f'#!/bin/sh\necho "$1" >> "{calls}"\nexec "{os.path.join(c.bin, "dem-encounter")}" "$@"\n')
+    os.chmod(tmp, 0o755)
+    os.replace(tmp, wrap)
+    wait_for(p, 26)
     p.send_signal(signal.SIGTERM)
     p.wait(timeout=120)
     check(os.path.isdir(work) and not os.path.exists(out), "the stopped segment left no work folder or wrote its output")
-    q = subprocess.run(seg(other), capture_output=True, text=True, timeout=600)
+    check(not os.path.exists(calls), "the running segment ran the dem-encounter that replaced its own in bin_dir")
+    q = subprocess.run(seg(), capture_output=True, text=True, timeout=600)
     check(q.returncode == 0, f"run_segment.py with the other binaries failed: {q.stdout[-2000:]}{q.stderr[-2000:]}")
     msg = "its events were computed by other binaries (changed since: dem-encounter)"
     check(msg in q.stdout and msg in open(log).read(), f"no word of the discarded work folder:\n{q.stdout[-2000:]}")
     r = json.load(open(prog))
     check(r["resumed_from_event"] is None and [t["status"] for t in r["attempts"]] == ["finished"]
           and r["attempts"][0]["events"] == [20, 40], f"the segment was not computed from its start: {r['attempts']}")
+    ran = open(calls).read().split()
+    check(ran.count("--config") == 20, f"the restarted segment did not run the new dem-encounter for its 20 events: {ran}")
     check(r["tools"]["dem-encounter"]["sha256"] == sha256_file(wrap), "the record does not name the binary that ran")
+    check(not os.path.exists(work), "the finished segment left its work folder")
     check(same_data(snapshot_data(out), snapshot_data(os.path.join(rd, "snapshots", "e0000040.h5"))),
           "the recomputed segment differs from the uninterrupted run")
-    print("  a half-done segment with other binaries: discarded with the message, computed from its start, same result")
+    print("  binaries replaced mid-segment: the segment ran its own copies; restarted with the new ones from its start, same result")
 
 
 def sha256_file(path):

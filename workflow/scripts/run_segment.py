@@ -10,6 +10,8 @@ snapshot in work/ is always complete: a segment that was interrupted resumes fro
 its last intermediate snapshot (after checking that it continues the segment's start
 snapshot with the same configuration and that the same binaries computed it; a folder
 made by other binaries is discarded, so one set of binaries computes a whole segment).
+The segment runs copies of the tools in work/bin, so replacing the binaries while it
+runs does not change its later events.
 The random stream of event n depends only on (seed, n), so a resumed segment gives
 exactly the uninterrupted result.
 
@@ -63,6 +65,8 @@ class Segment:
         self.log = open(a.log, "a", encoding="utf-8")
         self.bin = a.bin_dir
         self.attempts = None  # the attempts of this segment (work/attempts.json), once work/ is known
+        self.exe = {}  # the copies of the tools in work/bin that the segment runs (freeze_tools)
+        self.src = {}  # where they were copied from
         self.t_attempt = time.monotonic()
 
     def say(self, msg, console=False):
@@ -87,19 +91,36 @@ class Segment:
         """The identity of the code that computes the segment: the sha256 of each tool it runs."""
         return {name: sha256(self.tool_path(name)) for name in TOOLS}
 
+    def freeze_tools(self, want):
+        """Copy the tools into work/bin and run those copies: a rebuild or a new copy into
+        bin_dir while the segment runs does not change the code of its later events (the
+        next start of the segment sees the new binaries and starts it again, start_state)."""
+        d = os.path.join(self.a.work, "bin")
+        if os.path.isdir(d):
+            shutil.rmtree(d)
+        os.makedirs(d)
+        for name in TOOLS:
+            src = self.tool_path(name)
+            dst = os.path.join(d, name)
+            shutil.copy2(src, dst)
+            if sha256(dst) != want[name]:
+                raise WorkflowScriptError(f"{src} changed while it was being copied to {dst}; run again")
+            self.src[name], self.exe[name] = src, dst
+
     def tools_record(self):
-        """Which binaries computed the segment: the resolved path, the sha256 and the
-        --version line of each tool it runs (docs/workflow.md, the progress record)."""
+        """Which binaries computed the segment: the resolved path they were copied from, the
+        sha256 and the --version line of each tool it ran (docs/workflow.md, the progress
+        record)."""
         out = {}
         for name in TOOLS:
-            path = self.tool_path(name)
-            r = subprocess.run([path, "--version"], capture_output=True, text=True, timeout=60)
-            out[name] = {"path": path, "sha256": sha256(path),
+            exe = self.exe[name]
+            r = subprocess.run([exe, "--version"], capture_output=True, text=True, timeout=60)
+            out[name] = {"path": self.src[name], "sha256": sha256(exe),
                          "version": (r.stdout.strip().splitlines() or [""])[0]}
         return out
 
     def run(self, name, args, event, stderr_path=None):
-        cmd = [self.tool(name)] + args
+        cmd = [self.exe.get(name, self.tool(name))] + args
         t0 = time.monotonic()
         r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         try:
@@ -151,6 +172,7 @@ class Segment:
         for tmp in glob.glob(os.path.join(a.work, ".*.tmp*")):  # a killed tool's temporary file
             os.remove(tmp)
         write_json(marker, ident)
+        self.freeze_tools(ident["tools_sha256"])
         self.ident = ident
         self.load_attempts()
         self.load_events(a.start)
@@ -385,6 +407,7 @@ class Segment:
         with atomic_path(a.out) as tmp:
             shutil.copyfile(cur, tmp)
         write_json(a.progress, record)
+        shutil.rmtree(os.path.join(a.work, "bin"), ignore_errors=True)  # the copies of the tools
         if keep:
             if os.path.isdir(a.keep_dir):
                 shutil.rmtree(a.keep_dir)
