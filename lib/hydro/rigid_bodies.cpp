@@ -115,8 +115,8 @@ void RigidBodyHydro::set_bodies(const std::vector<std::vector<int>>& groups, con
   // Body 0 in its frame: far field inverted once, products precomputed.
   std::vector<Vec3> y0;
   for (int k : groups_[0]) y0.push_back(xi_[k]);
-  const MatX M00 = grand_mobility(y0, p_.radius, p_.viscosity);
-  const Eigen::LLT<MatX> llt(M00);
+  llt00_.compute(grand_mobility(y0, p_.radius, p_.viscosity));
+  const Eigen::LLT<MatX>& llt = llt00_;
   if (llt.info() != Eigen::Success)
     fail(ErrorKind::Numerical, "hydro: far-field grand mobility of a rigid body is not positive definite");
   ++inversions_;
@@ -127,14 +127,14 @@ void RigidBodyHydro::set_bodies(const std::vector<std::vector<int>>& groups, con
     if (spin_col_[k] >= 0) Sig0.block<3, 3>(11 * i + 3, spin_col_[k]).setIdentity();
     C0.block<11, 5>(11 * i, 0) = strain_block(y0[i]);
   }
-  if (G > 1) {
-    Minv00_ = llt.solve(MatX::Identity(11 * n0_, 11 * n0_));
-    K0T_ = Minv00_ * Sig0;
-    Y0_ = Minv00_ * C0;
+  K0T_ = llt.solve(Sig0);
+  Y0_ = llt.solve(C0);
+  if (G > 1) {  // the half-solved products of the coupling (evaluate)
+    K0h_ = llt.matrixL().solve(Sig0);
+    Y0h_ = llt.matrixL().solve(C0);
   } else {
-    Minv00_.resize(0, 0);
-    K0T_ = llt.solve(Sig0);
-    Y0_ = llt.solve(C0);
+    K0h_.resize(0, 0);
+    Y0h_.resize(0, 0);
   }
   A00_ = Sig0.transpose() * K0T_;
   B00_ = Sig0.transpose() * Y0_;
@@ -243,17 +243,22 @@ void RigidBodyHydro::evaluate(const std::vector<Vec3>& X, const std::vector<Mat3
     for (int k : groups_[0]) y0.push_back(y_[k]);
     std::vector<Vec3> yr;
     for (int k : rest_) yr.push_back(y_[k]);
-    M0R_ = cross_mobility(y0, yr, a, mu);
-    MatX S = grand_mobility(yr, a, mu);
-    Z_.noalias() = Minv00_ * M0R_;
-    S.noalias() -= M0R_.transpose() * Z_;
-    S_llt_.compute(S);
+    // With M_00 = L L^T (set_bodies) and H = L^-1 M_0R, every product with M_00^-1 is one
+    // of H's: S = M_RR - H^T H, and M_R0 M_00^-1 P = H^T (L^-1 P). One triangular solve
+    // and one symmetric rank update instead of two general products (about half the
+    // operations), exact up to rounding (tests RigidBodyHydro.*).
+    H_ = cross_mobility(y0, yr, a, mu);
+    llt00_.matrixL().solveInPlace(H_);
+    S_ = grand_mobility(yr, a, mu);
+    S_.selfadjointView<Eigen::Lower>().rankUpdate(H_.transpose(), -1.0);
+    S_llt_.compute(S_);  // reads the lower triangle
     if (S_llt_.info() != Eigen::Success)
       fail(ErrorKind::Numerical, "hydro: Schur complement of the rigid-body far field is not positive definite");
     // W = [M_R0 M_00^-1 Sigma~ - Sigma~_R | M_R0 M_00^-1 C_0 - C_R].
-    MatX W = MatX::Zero(11 * nr_, m_ + 5);
-    W.leftCols(m0_).noalias() = M0R_.transpose() * K0T_;
-    W.rightCols(5).noalias() = M0R_.transpose() * Y0_;
+    MatX& W = W_;
+    W.setZero(11 * nr_, m_ + 5);
+    W.leftCols(m0_).noalias() = H_.transpose() * K0h_;
+    W.rightCols(5).noalias() = H_.transpose() * Y0h_;
     for (int l = 0; l < nr_; ++l) {
       const int k = rest_[l], g = body_of_[k];
       const Vec3 r = y_[k] - Yc_[g];
@@ -261,10 +266,14 @@ void RigidBodyHydro::evaluate(const std::vector<Vec3>& X, const std::vector<Mat3
       if (spin_col_[k] >= 0) W.block<3, 3>(11 * l + 3, spin_col_[k]) -= Mat3::Identity();
       W.block<11, 5>(11 * l, m_) -= strain_block(r);
     }
-    const MatX SW = S_llt_.solve(W);
-    const MatX WtSW = W.leftCols(m_).transpose() * SW;
-    Ab += WtSW.leftCols(m_);
-    Bb += WtSW.rightCols(5);
+    // W^T S^-1 W = V^T V with V = L_S^-1 W: one triangular solve and a symmetric rank
+    // update (lower triangle) instead of a full solve and a general product.
+    S_llt_.matrixL().solveInPlace(W);
+    MatX& WtSW = G_;
+    WtSW.setZero(m_ + 5, m_ + 5);
+    WtSW.selfadjointView<Eigen::Lower>().rankUpdate(W.transpose());
+    Ab += WtSW.topLeftCorner(m_, m_).selfadjointView<Eigen::Lower>().toDenseMatrix();
+    Bb += WtSW.bottomLeftCorner(5, m_).transpose();
     // Near field of pairs with a particle outside body 0.
     const double reach = 2.0 * a + p_.lubrication_range * a;
     for (int k : rest_) {
@@ -320,9 +329,12 @@ VecX RigidBodyHydro::particle_loads(const VecX& dV) const {
   if (G > 1) {
     VecX vr(11 * nr_);
     for (int l = 0; l < nr_; ++l) vr.segment<11>(11 * l) = v.segment<11>(11 * rest_[l]);
-    s = S_llt_.solve(M0R_.transpose() * m0 - vr);
+    // M_R0 M_00^-1 q_0 = H^T L^-1 q_0 (evaluate)
+    const VecX mh = K0h_ * dVb.head(m0_) + Y0h_ * e0_;
+    s = S_llt_.solve(H_.transpose() * mh - vr);
   }
-  const VecX o0 = G > 1 ? VecX(m0 + Z_ * s) : m0;
+  // M_00^-1 M_0R s = L^-T H s
+  const VecX o0 = G > 1 ? VecX(m0 + llt00_.matrixU().solve(H_ * s)) : m0;
   for (int i = 0; i < n0_; ++i) out.segment<11>(11 * groups_[0][i]) = o0.segment<11>(11 * i);
   for (int l = 0; l < nr_; ++l) out.segment<11>(11 * rest_[l]) = -s.segment<11>(11 * l);
   // Near field.

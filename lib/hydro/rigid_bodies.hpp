@@ -18,8 +18,9 @@
 //  - the rest (the particles of every other body) enters through the Schur complement
 //    S = M_RR - M_R0 M_00^-1 M_0R, so that, for generalized vectors p and q,
 //        p^T M^-1 q = p_0^T M_00^-1 q_0 + (M_R0 M_00^-1 p_0 - p_R)^T S^-1 (M_R0 M_00^-1 q_0 - q_R)
-//    (block inversion, exact): per evaluation O((11 N_0)^2 11 N_R) for Z = M_00^-1 M_0R
-//    and O((11 N_R)^3) for S, instead of O((11 N)^3) for a new far field.
+//    (block inversion, exact): per evaluation O((11 N_0)^2 11 N_R) for H = L^-1 M_0R
+//    (M_00 = L L^T) and O((11 N_R)^3) for S = M_RR - H^T H, instead of O((11 N)^3) for a
+//    new far field.
 // The near field of pairs inside body 0 is constant in its frame too (precomputed);
 // pairs with a particle outside body 0 are evaluated every time (near_field_blocks).
 #pragma once
@@ -102,9 +103,10 @@ class RigidBodyHydro {
   int n_ = 0, n0_ = 0, nr_ = 0;
   long inversions_ = 0;
   // Body 0, in its body frame (constant).
-  Eigen::MatrixXd Minv00_;           // (11 N_0)^2, only when there are other bodies
+  Eigen::LLT<Eigen::MatrixXd> llt00_;  // M_00 = L L^T
   Eigen::MatrixXd K0T_;              // M_00^-1 Sigma_0 (11 N_0 x m_0)
   Eigen::MatrixXd Y0_;               // M_00^-1 C_q, q = 0..4 (11 N_0 x 5): c_0 = sum_q e_q C_q
+  Eigen::MatrixXd K0h_, Y0h_;        // L^-1 Sigma_0, L^-1 C_q (only when there are other bodies)
   Eigen::MatrixXd A00_;  // Sigma_0^T (M_00^-1 + L_00) Sigma_0 (m_0 x m_0)
   Eigen::MatrixXd B00_;  // Sigma_0^T (M_00^-1 + L_00) C_q (m_0 x 5)
   std::vector<NearPair> near00_;     // near-field pairs inside body 0 (body frame)
@@ -113,7 +115,8 @@ class RigidBodyHydro {
   Vec5 e0_ = Vec5::Zero();
   Eigen::Matrix3d E0_ = Eigen::Matrix3d::Zero();
   std::vector<Eigen::Vector3d> y_, Yc_;  // particle positions, body centroids
-  Eigen::MatrixXd M0R_, Z_;
+  Eigen::MatrixXd H_;  // L^-1 M_0R
+  Eigen::MatrixXd S_, W_, G_;  // buffers of evaluate (kept: no new allocation per evaluation)
   Eigen::LLT<Eigen::MatrixXd> S_llt_;
   std::vector<NearPair> near_;  // near-field pairs with a particle outside body 0
 };

@@ -9,6 +9,10 @@
 //                           far field").
 //   BM_EigenCholeskyInverse/N the machine's reference "limit": Eigen LLT of a dense SPD
 //                           11N x 11N matrix plus its inverse (LLT solve with identity).
+//   BM_RigidBodiesEvaluate/N0/N1  RigidBodyHydro::evaluate of two rigid networks with free
+//                           spins (the population-A rigid description, docs/dem.md "Rigid
+//                           networks of population A"): body 0 of N0, body 1 of N1 spheres,
+//                           10 a apart; the exact far-field coupling per evaluation.
 //   BM_ReuseAccuracy/f_permille  two 20-sphere aggregates carried by the shear for 300
 //                           steps of 0.01/gammadot (rigid groups, explicit Euler); counters: max relative velocity error of the reused far
 //                           field against a full re-inversion, fraction of rebuilds.
@@ -17,6 +21,7 @@
 #include <cmath>
 #include <random>
 
+#include "hydro/rigid_bodies.hpp"
 #include "hydro/stokesian_system.hpp"
 
 using namespace shearagg::hydro;
@@ -108,6 +113,34 @@ static void BM_EigenCholeskyInverse(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_EigenCholeskyInverse)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond);
+
+static void BM_RigidBodiesEvaluate(benchmark::State& st) {
+  const int n0 = static_cast<int>(st.range(0)), n1 = static_cast<int>(st.range(1));
+  auto x = cluster(n0, 1);
+  V3 far = V3::Zero();
+  for (const auto& y : x) far = far.cwiseMax(y);
+  const auto b = cluster(n1, 2, V3(far.x() + 10, 0, 0));
+  std::vector<std::vector<int>> groups(2);
+  for (int k = 0; k < n0; ++k) groups[0].push_back(k);
+  for (int k = 0; k < n1; ++k) groups[1].push_back(n0 + k);
+  x.insert(x.end(), b.begin(), b.end());
+  RigidBodyHydro rb{HydroParams{}};
+  rb.set_bodies(groups, x, true);
+  const Eigen::Matrix3d Q1 = Eigen::AngleAxisd(0.3, V3(0, 0, 1)).toRotationMatrix();
+  const std::vector<V3> X = {rb.initial_centroid(0), rb.initial_centroid(1) + V3(-1, 0.5, 0)};
+  const std::vector<Eigen::Matrix3d> Q = {Eigen::Matrix3d::Identity(), Q1};
+  Eigen::MatrixXd A;
+  Eigen::VectorXd bv;
+  for (auto _ : st) {
+    rb.evaluate(X, Q, 1.0, A, bv);
+    benchmark::DoNotOptimize(A.data());
+    benchmark::DoNotOptimize(rb.particle_loads(Eigen::VectorXd::Zero(rb.unknowns())).data());
+  }
+  st.counters["unknowns"] = rb.unknowns();
+  st.counters["A_trace"] = A.trace();  // the same in both variants compared (a check, not a timing)
+}
+BENCHMARK(BM_RigidBodiesEvaluate)->Args({50, 1})->Args({100, 10})->Args({130, 130})->Args({190, 135})
+    ->Unit(benchmark::kMillisecond);
 
 static void BM_ReuseAccuracy(benchmark::State& st) {
   constexpr int kSteps = 300;
