@@ -10,6 +10,8 @@
 #                              -O1; the long explicit-reference and workflow tests excluded)
 #   tools/dev.sh build         Release build only (build/)
 #   tools/dev.sh bench         build and run the benchmarks (figures: docs/performance.md)
+# SHEARAGG_SKIP_SETUP=1 skips the set-up (tools/setup-debian.sh) of every command, for a
+# machine that has the packages but no root or no apt (e.g. a cluster's login node).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
@@ -17,7 +19,13 @@ JOBS="${JOBS:-$(nproc 2>/dev/null || echo 2)}"
 # The python3 first on PATH may lack h5py/numpy; the project uses Debian's.
 export SHEARAGG_PYTHON="${SHEARAGG_PYTHON:-/usr/bin/python3}"
 
-setup() { bash "$ROOT/tools/setup-debian.sh"; }
+setup() {  # setup [package groups of tools/setup-debian.sh]
+  if [ "${SHEARAGG_SKIP_SETUP:-0}" = 1 ]; then
+    echo "dev.sh: SHEARAGG_SKIP_SETUP=1: set-up skipped (tools/setup-debian.sh${*:+ $*})"
+    return
+  fi
+  bash "$ROOT/tools/setup-debian.sh" "$@"
+}
 # Release builds are compiled for this machine's CPU (-march=native: the dense
 # hydrodynamic kernels run 2.5-3x faster, whole encounters ~2x, docs/performance.md).
 # SHEARAGG_NATIVE=OFF gives a portable build (e.g. to build on a cluster's login node
@@ -64,7 +72,7 @@ case "$cmd" in
   test)
     # Root also gets the SLURM test (workflow_slurm starts a one-node SLURM: slurm-wlm, munge).
     if [ "$(id -u)" -eq 0 ]; then
-      bash "$ROOT/tools/setup-debian.sh" slurm; exclude=()
+      setup slurm; exclude=()
     else
       setup; exclude=(-LE slurm)
       echo "dev.sh: not root: the SLURM test (label slurm) is left out; as root: cd build && ctest -L slurm"

@@ -16,7 +16,7 @@ HEADER = """# Run configuration
 
 One JSON document holds every parameter of one Monte Carlo run (one population, one
 realization). Every tool that takes `--config` reads it; the Snakemake workflow writes
-one per run (`results/<run>/<population>/r<k>/config.json`) from its YAML config, whose
+one per run (`results/<run>/<variant>/r<k>/config.json`) from its YAML config, whose
 `model:` section is validated against the same schema (docs/workflow.md).
 
 Rules:

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Projects the DEM CPU time of one reference realization (docs/performance.md,
-"Projection from the reference run's aggregates").
+"Projection of one reference realization").
 
 The pair sizes N = P_i + P_j of Stokesian event k are taken from event round(m k) of
 another chain (a ballistic one: every event aggregates there, while about two thirds of

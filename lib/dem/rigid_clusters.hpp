@@ -91,8 +91,8 @@ class NetworkResume {
 };
 
 // Simulates from internal time t0 to `duration` or to the hand-over; updates sys
-// (positions, bonds with spring states) in place. Error(Usage) for a population
-// without springs.
+// (positions, bonds with spring states) in place. A population without springs
+// (A) runs as rigid networks (docs/dem.md "Rigid networks of population A").
 // hint: population A, the bodies of the last rigid description (RigidRun::bodies).
 RigidRun simulate_rigid(EncounterSystem& sys, double t0, double duration, const RunConfig& cfg, const DemSettings& s,
                         TrajectoryWriter* traj, const std::vector<std::vector<int>>& hint = {});

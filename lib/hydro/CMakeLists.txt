@@ -2,7 +2,8 @@
 # far-field grand mobility, grand resistance assembly, solvers, stokes-probe core.
 
 # The resistance functions' coefficient series are computed from the recurrences (~0.4 s)
-# once, at build time, by gen_resistance_table, and compiled in (resistance_functions_series.hpp).
+# once, at build time, by gen_resistance_table into generated/resistance_series_data.cpp of
+# the build tree (compiled_series_table() of resistance_functions_series.hpp), and compiled in.
 add_library(shearagg_hydro_series OBJECT resistance_functions_series.cpp)
 target_include_directories(shearagg_hydro_series PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(shearagg_hydro_series PUBLIC shearagg_options)
