@@ -246,7 +246,7 @@ void RigidBodyHydro::evaluate(const std::vector<Vec3>& X, const std::vector<Mat3
     // With M_00 = L L^T (set_bodies) and H = L^-1 M_0R, every product with M_00^-1 is one
     // of H's: S = M_RR - H^T H, and M_R0 M_00^-1 P = H^T (L^-1 P). One triangular solve
     // and one symmetric rank update instead of two general products (about half the
-    // operations), exact up to rounding (tests RigidBodyHydro.*).
+    // operations), exact up to rounding (tests RigidBodies.*).
     H_ = cross_mobility(y0, yr, a, mu);
     llt00_.matrixL().solveInPlace(H_);
     S_ = grand_mobility(yr, a, mu);

@@ -116,7 +116,8 @@ class RigidBodyHydro {
   Eigen::Matrix3d E0_ = Eigen::Matrix3d::Zero();
   std::vector<Eigen::Vector3d> y_, Yc_;  // particle positions, body centroids
   Eigen::MatrixXd H_;  // L^-1 M_0R
-  Eigen::MatrixXd S_, W_, G_;  // buffers of evaluate (kept: no new allocation per evaluation)
+  Eigen::MatrixXd S_;      // M_RR - H^T H (lower triangle)
+  Eigen::MatrixXd W_, G_;  // buffers of evaluate, reused (same size: no new allocation)
   Eigen::LLT<Eigen::MatrixXd> S_llt_;
   std::vector<NearPair> near_;  // near-field pairs with a particle outside body 0
 };

@@ -6,8 +6,8 @@
 #include "core/atomic_file.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
-#include "core/json_text.hpp"
 #include "core/formats.hpp"
+#include "core/json_text.hpp"
 #include "core/version.hpp"
 
 namespace shearagg {
