@@ -2,9 +2,9 @@
 # Each chain runs to the AR sample at 600 events and on to gammadot t = 40 000, whichever
 # comes later (docs/workflow.md, "Run length of the reference run"): A r0 and A r2 pass
 # 40 000 near events 565-600 (A's doubling cycles: ~200 events, 13 700-17 100 in gammadot
-# t); A r1, the late one, stood at 36 832 at event 589 with ~30 per event, so it reaches
-# 40 000 near event 690, and A's chains run 700 (2026-12-22: 650 before; committed
-# segments stay valid; raise again by 50 if A r1 falls short). B, whose cycles are
+# t); A r1, the late one, stood at 36 964 at event 600 after 25.5 per event over its last
+# 50, so it reaches 40 000 near event 720, and A's chains run 750 (2026-12-22: 650
+# before; committed segments stay valid; raise again by 50 if A r1 falls short). B, whose cycles are
 # longer, needs ~1000-1200 (measured on its chains at event 500), so it runs the run's
 # 1200. Segments of 50 events.
 run: reference
@@ -16,7 +16,7 @@ variants:                 # name: population model + model overrides (docs/workf
   # so the exact coupling rebuilds it about once per encounter either way). B runs the
   # defaults (reused far field, f 0.005, the lag-corrected error estimate: docs/dem.md,
   # "The embedded solution on spring modes"); its chains were restarted on 2026-12-21.
-  A: {population: A, events: 700, model: {hydrodynamics: {far_field_coupling: exact, far_field_refresh: 0.01}}}
+  A: {population: A, events: 750, model: {hydrodynamics: {far_field_coupling: exact, far_field_refresh: 0.01}}}
   B: {population: B}
 realizations: 3
 seed_base: 20240
