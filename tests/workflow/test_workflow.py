@@ -727,11 +727,9 @@ def t_other_binaries(c, cfg, ref, d):
 
 
 def sha256_file(path):
-    h = hashlib.sha256()
+    """Computed here, not with the workflow's wfutil.sha256: the test checks that code's record."""
     with open(path, "rb") as f:
-        for b in iter(lambda: f.read(1 << 20), b""):
-            h.update(b)
-    return h.hexdigest()
+        return hashlib.file_digest(f, "sha256").hexdigest()
 
 
 # ---------------------------------------------------------------- committed run, fresh clone
