@@ -115,7 +115,8 @@ class Segment:
         for name in TOOLS:
             exe = self.exe[name]
             r = subprocess.run([exe, "--version"], capture_output=True, text=True, timeout=60)
-            out[name] = {"path": self.src[name], "sha256": sha256(exe),
+            # the copy's hash, checked against segment.json's when it was made (freeze_tools)
+            out[name] = {"path": self.src[name], "sha256": self.ident["tools_sha256"][name],
                          "version": (r.stdout.strip().splitlines() or [""])[0]}
         return out
 
