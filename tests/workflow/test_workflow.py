@@ -633,7 +633,11 @@ def t_resume(c):
     for end, first in ((40, ("interrupted", "terminated")), (60, ("killed",))):
         r = prog[end]
         att = r.get("attempts") or []
-        check(r.get("format_version") == 3 and len(att) == 2, f"segment -> {end}: attempts {att}")
+        check(r.get("format_version") == 4 and len(att) == 2, f"segment -> {end}: attempts {att}")
+        # one set of binaries throughout: every attempt names those of the record's "tools"
+        check(r["tools_same_for_all_events"] is True
+              and all(t["tools_sha256"] == {n: x["sha256"] for n, x in r["tools"].items()} for t in att),
+              f"segment -> {end}: binaries of the attempts {[t['tools_sha256'] for t in att]}, tools {r['tools']}")
         check(att[0]["status"] in first and att[1]["status"] == "finished",
               f"segment -> {end}: attempt statuses {[t['status'] for t in att]}, expected {first[0]}, finished")
         check(att[0]["events"][0] == end - 20 and att[0]["events"][1] == att[1]["events"][0] == r["resumed_from_event"]
@@ -662,11 +666,52 @@ def t_resume(c):
     p = c.smk(intr, cfg["_path"], ["-n", "summary"], config=["keep_encounters=True", f"bin_dir={c.bin}/"])
     check(not re.search(r"^segment\s+\d+", p.stdout, re.M), f"toggling keep_encounters reruns segments:\n{p.stdout[-2000:]}")
     print(f"  resumed run equals the uninterrupted one ({snaps} snapshots, history, tables, fit, summary)")
-    # 6) A segment stopped half-way is not resumed with other binaries: run_segment.py by hand
+    # 6) A segment stopped half-way and resumed with other binaries: run_segment.py by hand
     #    for events 20 -> 40 of the finished run, SIGTERM in the middle, then again with a
     #    dem-encounter that is another file (a wrapper script: same results, another sha256).
-    #    The folder must be discarded with the message and the segment computed from its start.
+    #    The running attempt must not call the new file; the next one continues from the
+    #    intermediate snapshot with it, says so, and the record names each attempt's binaries.
     t_other_binaries(c, cfg, ref, os.path.join(base, "other_binaries"))
+    # 7) A stop between an event's snapshot and the record of its cost (population-update has
+    #    written the next snapshot; SIGTERM before run_segment.py noted the event): the resumed
+    #    segment runs that event again, and its record has every event's cost.
+    t_stop_before_cost(c, cfg, ref, os.path.join(base, "stop_before_cost"))
+
+
+def t_stop_before_cost(c, cfg, ref, d):
+    rd = os.path.join(ref, "results", cfg["run"], "A", "r0")
+    bdir = os.path.join(d, "bin")
+    os.makedirs(bdir)
+    for name in ("mc-schedule", "dem-encounter"):
+        shutil.copy2(os.path.join(c.bin, name), os.path.join(bdir, name))
+    count = os.path.join(d, "updates.txt")
+    wrap = os.path.join(bdir, "population-update")
+    # the third update (event 22) signals run_segment.py once its output is written
+    with open(wrap, "w") as f:
+        f.write(f'#!/bin/sh\n"{os.path.join(c.bin, "population-update")}" "$@" || exit $?\n'
+                f'n=$(cat "{count}" 2>/dev/null || echo 0); n=$((n + 1)); echo $n > "{count}"\n'
+                'if [ $n -eq 3 ]; then kill -TERM $PPID; sleep 30; fi\n')
+    os.chmod(wrap, 0o755)
+    work, out, prog, log = (os.path.join(d, x) for x in ("work", "e0000040.h5", "e0000040.json", "segment.log"))
+    seg = [PY, os.path.join(c.src, "workflow", "scripts", "run_segment.py"), "--bin-dir", bdir,
+           "--config", os.path.join(rd, "config.json"), "--snapshot", os.path.join(rd, "snapshots", "e0000020.h5"),
+           "--start", "20", "--end", "40", "--out", out, "--progress", prog, "--log", log, "--work", work,
+           "--keep-dir", "", "--total", "60"]
+    q = subprocess.run(seg, capture_output=True, text=True, timeout=300)
+    check(q.returncode == 143 and not os.path.exists(out), f"run_segment.py was not stopped by the SIGTERM: "
+                                                            f"exit {q.returncode}, {q.stderr[-1000:]}")
+    costs = [e["event"] for e in json.load(open(os.path.join(work, "events.json")))]
+    check(costs == [20, 21], f"costs recorded before the stop: {costs}")
+    q = subprocess.run(seg, capture_output=True, text=True, timeout=600)
+    check(q.returncode == 0, f"run_segment.py after the stop failed: {q.stdout[-2000:]}{q.stderr[-2000:]}")
+    r = json.load(open(prog))
+    check(r["resumed_from_event"] == 22, f"resumed from {r['resumed_from_event']}, expected 22 (event 22 again)")
+    rows = [dict(zip(r["event_costs_columns"], x)) for x in r["event_costs"]]
+    check([x["event"] for x in rows] == list(range(20, 40)) and all(x["dem_cpu_s"] is not None for x in rows),
+          f"the record's event costs: {[x['event'] for x in rows]}")
+    check(same_data(snapshot_data(out), snapshot_data(os.path.join(rd, "snapshots", "e0000040.h5"))),
+          "the resumed segment differs from the uninterrupted run")
+    print("  stop between an event's snapshot and its cost: the event ran again, every cost in the record")
 
 
 def t_other_binaries(c, cfg, ref, d):
@@ -712,18 +757,27 @@ def t_other_binaries(c, cfg, ref, d):
     check(not os.path.exists(calls), "the running segment ran the dem-encounter that replaced its own in bin_dir")
     q = subprocess.run(seg(), capture_output=True, text=True, timeout=600)
     check(q.returncode == 0, f"run_segment.py with the other binaries failed: {q.stdout[-2000:]}{q.stderr[-2000:]}")
-    msg = "its events were computed by other binaries (changed since: dem-encounter)"
-    check(msg in q.stdout and msg in open(log).read(), f"no word of the discarded work folder:\n{q.stdout[-2000:]}")
     r = json.load(open(prog))
-    check(r["resumed_from_event"] is None and [t["status"] for t in r["attempts"]] == ["finished"]
-          and r["attempts"][0]["events"] == [20, 40], f"the segment was not computed from its start: {r['attempts']}")
+    n = r["resumed_from_event"]
+    check(n is not None and n >= 26 and [t["status"] for t in r["attempts"]] == ["terminated", "finished"]
+          and [t["events"] for t in r["attempts"]] == [[20, n], [n, 40]],
+          f"the segment did not continue from its intermediate snapshot: {r['attempts']}")
+    msg = (f"events 20-{n - 1} were computed by other binaries than this attempt's (changed: dem-encounter); "
+           f"events {n}-39 are computed by these")
+    check(msg in q.stdout and msg in open(log).read(), f"no word of the change of binaries:\n{q.stdout[-2000:]}")
     ran = open(calls).read().split()
-    check(ran.count("--config") == 20, f"the restarted segment did not run the new dem-encounter for its 20 events: {ran}")
-    check(r["tools"]["dem-encounter"]["sha256"] == sha256_file(wrap), "the record does not name the binary that ran")
+    check(ran.count("--config") == 40 - n, f"the resumed attempt did not run the new dem-encounter for its {40 - n} events: {ran}")
+    old, new = (t["tools_sha256"] for t in r["attempts"])
+    check(old["dem-encounter"] == sha256_file(os.path.join(c.bin, "dem-encounter"))
+          and new["dem-encounter"] == sha256_file(wrap) == r["tools"]["dem-encounter"]["sha256"]
+          and all(old[x] == new[x] == sha256_file(os.path.join(c.bin, x)) for x in ("mc-schedule", "population-update"))
+          and r["tools_same_for_all_events"] is False,
+          f"the record does not name the binaries of each attempt: {old}, {new}, {r['tools']}")
     check(not os.path.exists(work), "the finished segment left its work folder")
     check(same_data(snapshot_data(out), snapshot_data(os.path.join(rd, "snapshots", "e0000040.h5"))),
-          "the recomputed segment differs from the uninterrupted run")
-    print("  binaries replaced mid-segment: the segment ran its own copies; restarted with the new ones from its start, same result")
+          "the segment resumed with the other binaries differs from the uninterrupted run")
+    print(f"  binaries replaced mid-segment: the attempt ran its own copies; the next continued from event {n} "
+          "with the new ones, each attempt's binaries recorded, same result")
 
 
 def sha256_file(path):
@@ -757,6 +811,8 @@ def committed_chain_jobs(files, rel):
     """The chain jobs whose outputs are among the committed files."""
     jobs = set()
     for f in files:
+        if "/work/" in f:  # a checkpoint: its segment is still to run
+            continue
         m = re.fullmatch(re.escape(rel) + r"/([^/]+)/r(\d+)/(config\.json|snapshots/e(\d{7})\.h5|progress/e(\d{7})\.json)", f)
         check(m, f"unexpected committed file {f}")
         pop, k = m.group(1), int(m.group(2))
@@ -776,7 +832,8 @@ def t_clone(c):
     the next segment and ends with the result of the original folder's own continuation.
     Before the commit the run is stopped by SIGTERM in mid-segment (as a session's end stops
     the reference run): the repository's .gitignore files let only the verified finished
-    segments in (workflow/scripts/chain_state.py files)."""
+    segments and the checkpoint of the stopped one in (workflow/scripts/chain_state.py files),
+    and the clone continues the stopped segment from that checkpoint."""
     cfg = load_cfg("tiny_clone.yaml")
     base = c.fresh("clone")
     orig, clone = os.path.join(base, "orig"), os.path.join(base, "clone")
@@ -803,16 +860,39 @@ def t_clone(c):
     lister = [PY, os.path.join(c.src, "workflow", "scripts", "chain_state.py"), "files", rel]
     verified = subprocess.run(lister, cwd=orig, capture_output=True, text=True, check=True).stdout.split()
     check(os.path.join(rel, "A", "r0", "progress", "e0000020.json") in verified
-          and not any("e0000030" in f and "/A/" in f for f in verified), f"verified files: {verified}")
-    git(orig, "add", "-A")
+          and not any(f.startswith(os.path.join(rel, "A", "r0", x, "e0000030")) for x in ("snapshots", "progress")
+                      for f in verified), f"verified files: {verified}")
+    # the stopped segment's checkpoint: its segment.json, attempts, event costs and last snapshot
+    cpw = os.path.join(rel, "A", "r0", "work", "e0000030")
+    cp = sorted(os.path.basename(f) for f in verified if f.startswith(cpw + "/"))
+    snaps = [x for x in cp if re.fullmatch(r"e\d{7}\.h5", x)]
+    cp_event = int(snaps[0][1:8]) if len(snaps) == 1 else -1
+    check(cp_event >= 25 and sorted(set(cp) - set(snaps)) == ["attempts.json", "events.json", "segment.json"],
+          f"the stopped segment's checkpoint: {cp}")
+    check(all(re.fullmatch(r"(segment|attempts|events)\.json|e\d{7}\.h5", os.path.basename(f))
+              for f in verified if "/work/" in f), f"other work/ files listed: {verified}")
+    # The ignore files let in those kinds only: `git add -A` would stage the listed files and at
+    # most an older intermediate snapshot of a checkpoint (the stop came before its removal).
+    ignores = {".gitignore", os.path.join(rel, ".gitignore")}
+    would = {ln[5:-1] for ln in git(orig, "add", "-A", "--dry-run").splitlines()}
+    extra = would - set(verified) - ignores
+    check(set(verified) | ignores <= would and all(re.fullmatch(re.escape(rel) + r"/[AB]/r0/work/e\d{7}/e\d{7}\.h5", f)
+                                                    for f in extra),
+          f"the ignore files let in other files than the verified ones: extra {sorted(extra)}, "
+          f"missing {sorted(set(verified) | ignores - would)}")
+    git(orig, "add", *ignores)
+    st = subprocess.run([PY, os.path.join(c.src, "workflow", "scripts", "chain_state.py"), "stage", rel], cwd=orig,
+                        capture_output=True, text=True)
+    check(st.returncode == 0, f"chain_state.py stage failed: {st.stdout}{st.stderr}")
     staged = set(git(orig, "diff", "--cached", "--name-only").split())
-    want = set(verified) | {".gitignore", os.path.join(rel, ".gitignore")}
+    want = set(verified) | ignores
     check(staged == want, f"staged files differ from the verified ones: extra {sorted(staged - want)}, "
                           f"missing {sorted(want - staged)}")
     git(orig, "commit", "-q", "-m", "a piece of the run")
     committed = {f: open(os.path.join(orig, f), "rb").read() for f in verified}
     n_seg = sum(1 for f in verified if "/progress/" in f)
-    print(f"  committed {len(verified)} files ({n_seg} finished segments); work/, logs and the rest ignored")
+    print(f"  committed {len(verified)} files ({n_seg} finished segments, the checkpoint at event {cp_event}); "
+          "the tools' copies, logs and the rest ignored")
     # 3) A fresh clone with scrambled modification times.
     git(base, "clone", "-q", orig, clone)
     check(not os.path.exists(os.path.join(clone, ".snakemake")), "the clone has Snakemake metadata")
@@ -850,6 +930,9 @@ def t_clone(c):
     #    never run (no log of theirs: logs are not committed), every other segment run.
     c.smk(clone, cfg["_path"], ["summary"])
     for f, data in committed.items():
+        if "/work/" in f:  # the checkpoint is used up: its segment finished and removed its folder
+            check(not os.path.exists(os.path.join(clone, f)), f"{f} is still there after its segment finished")
+            continue
         check(open(os.path.join(clone, f), "rb").read() == data, f"{f} changed in the clone")
     logs = {os.path.basename(x) for x in glob.glob(os.path.join(clone, rel, "logs", "segment", "*.log"))}
     bounds = expected_bounds(cfg)[0]
@@ -859,7 +942,21 @@ def t_clone(c):
             ran = f"{pop}_r0_e{b:07d}.log" in logs
             check(ran != done, f"{pop} segment -> {b}: committed {done}, run in the clone {ran}")
     rec = json.load(open(os.path.join(clone, rel, "A", "r0", "progress", "e0000030.json")))
-    check(rec["resumed_from_event"] is None and len(rec["attempts"]) == 1, "the clone's segment -> 30 resumed?")
+    check(rec["resumed_from_event"] == cp_event and [t["status"] for t in rec["attempts"]] == ["terminated", "finished"]
+          and rec["tools_same_for_all_events"] is True,
+          f"the clone's segment -> 30 did not continue from the committed checkpoint at {cp_event}: "
+          f"resumed from {rec['resumed_from_event']}, attempts {rec['attempts']}")
+    # 4b) Staging the clone's state: the checkpoint's folder is gone (its segment finished), so
+    #     `chain_state.py stage` takes its files out of the index and adds the new segments.
+    st = subprocess.run([PY, os.path.join(c.src, "workflow", "scripts", "chain_state.py"), "stage", rel], cwd=clone,
+                        capture_output=True, text=True)
+    check(st.returncode == 0, f"chain_state.py stage failed: {st.stdout}{st.stderr}")
+    status = git(clone, "diff", "--cached", "--name-status")
+    gone = {ln.split("\t")[1] for ln in status.splitlines() if ln.startswith("D\t")}
+    check(gone == {f for f in verified if "/work/" in f} and not git(clone, "ls-files", "--", f"{rel}/*/r*/work"),
+          f"staged after the clone's run:\n{status}")
+    check(os.path.join(rel, "A", "r0", "progress", "e0000030.json") in
+          {ln.split("\t")[1] for ln in status.splitlines() if ln.startswith("A\t")}, f"not staged: the new segments\n{status}")
     # Every record has each event's pair sizes, outcome and cost (docs/workflow.md "Outputs").
     for pr in glob.glob(os.path.join(clone, rel, "*", "r0", "progress", "e*.json")):
         r = json.load(open(pr))

@@ -11,6 +11,12 @@ after the snapshot, so a record is the mark of a finished segment; the chain is 
 to the last segment whose record matches its files, each link continuing the one before
 (from `snapshots/e0000000.h5`).
 
+A segment stopped half-way (a session's end) keeps its state in `work/e<end>/`: its
+`segment.json` (which start snapshot and configuration it continues, by sha256), the
+`attempts.json` and `events.json` of its attempts, and its last intermediate snapshot
+`e<n>.h5`. That is the chain's checkpoint if its segment starts where the verified chain
+ends; run_segment.py resumes from it on any machine (and checks the snapshot again).
+
 Snakemake 7.21 decides by modification times: a job whose inputs are newer than its outputs
 runs again, and a fresh clone (or a copy) gives the files arbitrary times. Without its
 .snakemake metadata the other rerun triggers (params, input, code, software-env) do not fire
@@ -19,14 +25,18 @@ puts the verified files of each chain back in chain order: a file older than the
 made from gets that file's time (equal times are "not newer" to Snakemake). Files in order
 are not touched, so a local run that never left its folder sees no change.
 
-    chain_state.py files RUN_DIR    the verified files of every chain, one per line (to commit:
-                                    git add $(/usr/bin/python3 workflow/scripts/chain_state.py files results/reference))
-    chain_state.py show RUN_DIR     per chain: finished up to which event, and what is not verified
+    chain_state.py files RUN_DIR    the verified files of every chain and its checkpoint, one per line
+    chain_state.py stage RUN_DIR    git add those files and git rm --cached the chains' committed
+                                    work/ files that are no longer a checkpoint (to commit a piece:
+                                    /usr/bin/python3 workflow/scripts/chain_state.py stage results/reference)
+    chain_state.py show RUN_DIR     per chain: finished up to which event, its checkpoint, and what
+                                    is not verified
 """
 import glob
 import json
 import os
 import re
+import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -122,6 +132,39 @@ class Chain:
             return f"{snap} is not the snapshot it wrote"
         return None
 
+    def checkpoint(self):
+        """(end, files, last event) of the segment stopped half-way after the verified chain:
+        its work/e<end>/ folder continues the chain's last verified snapshot with its config
+        (segment.json), and files are segment.json, attempts.json and events.json (those
+        present) and the last intermediate snapshot; None if there is none."""
+        start = self.finished_event
+        if not os.path.isfile(self.snapshot(start)):
+            return None
+        for marker in sorted(glob.glob(os.path.join(glob.escape(self.rdir), "work", "e*", "segment.json"))):
+            d = os.path.dirname(marker)
+            m = re.fullmatch(r"e(\d{7})", os.path.basename(d))
+            try:
+                with open(marker, encoding="utf-8") as f:
+                    seg = json.load(f)
+            except (OSError, ValueError):
+                continue
+            if not (m and isinstance(seg, dict) and seg.get("start") == start and seg.get("end") == int(m.group(1))
+                    and seg.get("config_sha256") == self._sha(self.config)
+                    and seg.get("start_snapshot_sha256") == self._sha(self.snapshot(start))):
+                continue
+            snaps = []
+            for p in glob.glob(os.path.join(glob.escape(d), "e*.h5")):
+                n = re.fullmatch(r"e(\d{7})\.h5", os.path.basename(p))
+                if n and start < int(n.group(1)) <= seg["end"]:
+                    snaps.append((int(n.group(1)), p))
+            if not snaps:
+                return None  # nothing computed yet: nothing worth keeping
+            last, snap = max(snaps)
+            files = [marker] + [os.path.join(d, x) for x in ("attempts.json", "events.json")
+                                if os.path.isfile(os.path.join(d, x))] + [snap]
+            return seg["end"], files, last
+        return None
+
     @property
     def finished_event(self):
         return self.links[-1][1] if self.links else 0
@@ -161,19 +204,55 @@ def chains(run_dir):
     return sorted(os.path.dirname(c) for c in glob.glob(os.path.join(glob.escape(run_dir), "*", "r*", "config.json")))
 
 
+def _git(*args):
+    p = subprocess.run(["git", *args], capture_output=True, text=True)
+    if p.returncode != 0:
+        raise RuntimeError(f"git {' '.join(args[:2])} ...: {p.stderr.strip()}")
+    return p.stdout
+
+
+def stage(run_dir, files):
+    """git add the chains' files; git rm --cached what git tracks under a chain's work/ that
+    is not among them (an older checkpoint, or the folder of a segment finished since)."""
+    keep = {os.path.normpath(f) for f in files}
+    stale = []
+    for rd in chains(run_dir):
+        w = os.path.join(rd, "work")
+        stale += [f for f in _git("ls-files", "-z", "--", w).split("\0") if f and os.path.normpath(f) not in keep]
+    for i in range(0, len(stale), 200):
+        _git("rm", "--cached", "-q", "--", *stale[i:i + 200])
+    for i in range(0, len(files), 200):
+        _git("add", "--", *files[i:i + 200])
+    return stale
+
+
 def main(argv):
-    if len(argv) != 3 or argv[1] not in ("files", "show") or not os.path.isdir(argv[2]):
+    if len(argv) != 3 or argv[1] not in ("files", "stage", "show") or not os.path.isdir(argv[2]):
         print(__doc__.strip(), file=sys.stderr)
         return 2
+    listed = []
     for rd in chains(argv[2]):
         c = Chain(rd)
-        if argv[1] == "files":
-            for f in c.files():
-                print(f)
+        cp = c.checkpoint()
+        if argv[1] in ("files", "stage"):
+            listed += c.files() + (cp[1] if cp else [])
         else:
-            print(f"{rd}: finished up to event {c.finished_event} ({len(c.links)} segments verified)")
+            print(f"{rd}: finished up to event {c.finished_event} ({len(c.links)} segments verified)"
+                  + (f"; segment {c.finished_event} -> {cp[0]} has a checkpoint in work/ at event {cp[2]} "
+                     f"(events {c.finished_event}-{cp[2] - 1} done)"
+                     if cp else ""))
         for path, why in c.unverified:
             print(f"chain_state: {path}: not verified: {why}", file=sys.stderr)
+    if argv[1] == "files":
+        for f in listed:
+            print(f)
+    elif argv[1] == "stage":
+        try:
+            stale = stage(argv[2], listed)
+        except (OSError, RuntimeError) as e:
+            print(f"chain_state: {e}", file=sys.stderr)
+            return 1
+        print(f"chain_state: staged {len(listed)} file(s)" + (f", unstaged {len(stale)} old work/ file(s)" if stale else ""))
     return 0
 
 

@@ -8,10 +8,11 @@ Every event is three calls of the shearagg executables (docs/model.md section 2 
 Every file is written atomically by the tools (temp + rename), so an intermediate
 snapshot in work/ is always complete: a segment that was interrupted resumes from
 its last intermediate snapshot (after checking that it continues the segment's start
-snapshot with the same configuration and that the same binaries computed it; a folder
-made by other binaries is discarded, so one set of binaries computes a whole segment).
-The segment runs copies of the tools in work/bin, so replacing the binaries while it
-runs does not change its later events.
+snapshot with the same configuration). An attempt runs copies of the tools in work/bin,
+so replacing the binaries while it runs does not change its later events; each attempt
+records the sha256 of the binaries it ran, so a segment resumed with other binaries (a
+rebuild, or a fresh machine continuing a committed work folder) names the code of each
+of its event ranges.
 The random stream of event n depends only on (seed, n), so a resumed segment gives
 exactly the uninterrupted result.
 
@@ -44,7 +45,8 @@ from wfutil import WorkflowScriptError, atomic_path, read_snapshot, sha256, writ
 
 PROG = "run_segment"
 TOOLS = ("mc-schedule", "dem-encounter", "population-update")
-RECORD_FORMAT, RECORD_VERSION = "shearagg-segment-record", 3  # 2: with "attempts"; 3: with the sha256 of its files
+# 2: with "attempts"; 3: with the sha256 of its files; 4: each attempt with the sha256 of its binaries
+RECORD_FORMAT, RECORD_VERSION = "shearagg-segment-record", 4
 
 
 class Terminated(Exception):
@@ -93,8 +95,8 @@ class Segment:
 
     def freeze_tools(self, want):
         """Copy the tools into work/bin and run those copies: a rebuild or a new copy into
-        bin_dir while the segment runs does not change the code of its later events (the
-        next start of the segment sees the new binaries and starts it again, start_state)."""
+        bin_dir while the attempt runs does not change the code of its later events (the
+        next attempt runs the new binaries and records them, start_state)."""
         d = os.path.join(self.a.work, "bin")
         if os.path.isdir(d):
             shutil.rmtree(d)
@@ -108,9 +110,9 @@ class Segment:
             self.src[name], self.exe[name] = src, dst
 
     def tools_record(self):
-        """Which binaries computed the segment: the resolved path they were copied from, the
-        sha256 and the --version line of each tool it ran (docs/workflow.md, the progress
-        record)."""
+        """The binaries of the attempt that finished the segment: the resolved path they were
+        copied from, the sha256 and the --version line of each tool (docs/workflow.md, the
+        progress record; every attempt's sha256 are in its entry of 'attempts')."""
         out = {}
         for name in TOOLS:
             exe = self.exe[name]
@@ -158,24 +160,28 @@ class Segment:
         self.digest = start["attrs"]["config_digest"]
         self.n0 = int(start["attrs"]["n0"])
         marker = os.path.join(a.work, "segment.json")
-        # The per-event snapshots in work/ continue the segment only if the same inputs and
-        # the same binaries made them: a segment is computed by one set of binaries from its
-        # start snapshot to its end, so that its record names the code of all its events and
-        # a rerun anywhere reproduces it (docs/workflow.md "Interrupting and resuming").
+        # The per-event snapshots in work/ continue the segment only if the same inputs made
+        # them. They may come from other binaries than this attempt's (a rebuild; a fresh
+        # machine continuing a committed work folder): each attempt records the sha256 of the
+        # binaries it ran, so the record names the code of every event (docs/workflow.md,
+        # "Segments, resume, nothing half-written").
         ident = {"start": a.start, "end": a.end, "start_snapshot_sha256": sha256(a.snapshot),
                  "config_sha256": sha256(a.config), "tools_sha256": self.tools_sha256()}
+        self.earlier_tools = None  # the binaries of the earlier attempts, from their segment.json
         if os.path.isdir(a.work):
-            why = self.foreign_work(marker, ident)
+            why, self.earlier_tools = self.foreign_work(marker, ident)
             if why:
                 self.say(f"discarding {a.work}: {why}; the segment starts again from {a.snapshot}", console=True)
                 shutil.rmtree(a.work)
         os.makedirs(a.work, exist_ok=True)
-        for tmp in glob.glob(os.path.join(a.work, ".*.tmp*")):  # a killed tool's temporary file
+        # a killed tool's temporary file, and a snapshot whose event had no recorded cost yet
+        # (main: that event runs again)
+        for tmp in glob.glob(os.path.join(a.work, ".*.tmp*")) + glob.glob(os.path.join(a.work, "pending-e*.h5")):
             os.remove(tmp)
         write_json(marker, ident)
         self.freeze_tools(ident["tools_sha256"])
         self.ident = ident
-        self.load_attempts()
+        self.load_attempts(self.earlier_tools)
         self.load_events(a.start)
         best = (a.start, a.snapshot)
         t_start = list(start["history"]["time"])
@@ -201,24 +207,21 @@ class Segment:
 
     @staticmethod
     def foreign_work(marker, ident):
-        """Why the work folder whose segment.json is `marker` cannot be resumed with `ident`
-        ('' if it can)."""
+        """(why, tools): why the work folder whose segment.json is `marker` cannot be resumed
+        with `ident` ('' if it can), and the sha256 of the binaries its last attempt ran."""
         try:
             with open(marker, encoding="utf-8") as f:
                 old = json.load(f)
         except (OSError, ValueError):
-            return "it has no readable segment.json"
+            return "it has no readable segment.json", None
         if not isinstance(old, dict):
-            return "its segment.json is not an object"
+            return "its segment.json is not an object", None
         if any(old.get(k) != ident[k] for k in ident if k != "tools_sha256"):
-            return "it belongs to another start snapshot or configuration"
+            return "it belongs to another start snapshot or configuration", None
         was = old.get("tools_sha256")
-        if not isinstance(was, dict):
-            return "its events were computed by binaries that were not recorded (an older run_segment.py)"
-        changed = [n for n in TOOLS if was.get(n) != ident["tools_sha256"][n]]
-        if changed:
-            return "its events were computed by other binaries (changed since: " + ", ".join(changed) + ")"
-        return ""
+        if not isinstance(was, dict) or sorted(was) != sorted(TOOLS):
+            return "its events were computed by binaries that were not recorded (an older run_segment.py)", None
+        return "", was
 
     # -- attempts -------------------------------------------------------------
     def attempts_path(self):
@@ -239,13 +242,17 @@ class Segment:
             self.say(f"ignoring {path}: {e} ({what} are lost)")
             return []
 
-    def load_attempts(self):
+    def load_attempts(self, earlier_tools):
         """The earlier attempts at this segment (kept in its work folder); one that is still
-        'running' ended without a word (kill -9, power cut): it was killed."""
+        'running' ended without a word (kill -9, power cut): it was killed. An attempt made
+        before the attempts carried their binaries ran those of the folder's segment.json
+        (one set per segment then)."""
         att = self._read_work_list(self.attempts_path(), "the earlier attempts' times")
         for t in att:
             if t.get("status") == "running":
                 t["status"] = "killed"
+            if not isinstance(t.get("tools_sha256"), dict):
+                t["tools_sha256"] = earlier_tools
         self.attempts = att
 
     # -- per-event costs --------------------------------------------------------
@@ -268,7 +275,7 @@ class Segment:
     def begin_attempt(self, n):
         self.attempts.append({"attempt": len(self.attempts) + 1, "status": "running", "from_event": n,
                               "to_event": n, "wall_s": 0.0, "dem_wall_s": 0.0, "started": now_iso(),
-                              "ended": now_iso()})
+                              "ended": now_iso(), "tools_sha256": dict(self.ident["tools_sha256"])})
         self.save_attempts()
 
     def update_attempt(self, status=None, to_event=None, dem_wall=None, message=None):
@@ -307,6 +314,7 @@ class Segment:
             hi = max(lo, hi)
             rec = {k: t[k] for k in ("attempt", "status", "wall_s", "dem_wall_s", "started", "ended")}
             rec["events"] = [lo, hi]
+            rec["tools_sha256"] = t.get("tools_sha256")  # the binaries that computed these events
             rec["outcomes"] = dict(Counter(outcome_rows[lo - a.start:hi - a.start]))
             if "message" in t:
                 rec["message"] = t["message"]
@@ -325,6 +333,13 @@ class Segment:
         self.say(f"segment events {a.start} -> {a.end} (of {a.total}); "
                  + (f"resuming from intermediate snapshot at event {n}" if resumed else "starting"),
                  console=bool(resumed))
+        if resumed:
+            changed = sorted({name for t in self.attempts[:-1] if int(t["from_event"]) < n
+                              for name in TOOLS if (t["tools_sha256"] or {}).get(name) != self.ident["tools_sha256"][name]})
+            if changed:
+                self.say(f"events {a.start}-{n - 1} were computed by other binaries than this attempt's (changed: "
+                         f"{', '.join(changed)}); events {n}-{a.end - 1} are computed by these, and the record names "
+                         "the binaries of every attempt", console=True)
         keep = bool(a.keep_dir)
         outcomes = Counter()
         dem_wall = 0.0
@@ -333,6 +348,10 @@ class Segment:
             enc = os.path.join(a.work, f"enc{n:07d}.h5")
             demlog = os.path.join(a.work, f"dem{n:07d}.log")
             nxt = os.path.join(a.work, f"e{n + 1:07d}.h5")
+            # population-update writes the next snapshot under a name that resume does not look
+            # at; it becomes e<n+1>.h5 only after the event's cost is in events.json, so a stop
+            # at any point leaves either the event done with its cost or the event to run again.
+            pending = os.path.join(a.work, f"pending-e{n + 1:07d}.h5")
             t_ev = time.monotonic()
             self.run("mc-schedule", ["--config", a.config, "--snapshot", cur, "--out", ev], n)
             with open(ev, encoding="utf-8") as f:
@@ -342,14 +361,15 @@ class Segment:
             dem_wall += dt
             dem_cpu = self.last_cpu
             self.run("population-update", ["--config", a.config, "--snapshot", cur, "--event", ev,
-                                           "--encounter", enc, "--out", nxt], n)
-            s = read_snapshot(nxt)
+                                           "--encounter", enc, "--out", pending], n)
+            s = read_snapshot(pending)
             outcome = s["history"]["outcome"][-1]
             outcomes[outcome] += 1
             self.add_event({"event": n, "sizes": pair_sizes, "outcome": outcome, "dem_wall_s": round(dt, 3),
                             "dem_cpu_s": round(dem_cpu, 3), "wall_s": round(time.monotonic() - t_ev, 3)})
             self.say(f"event {n}: pair {pair_sizes[0]}+{pair_sizes[1]}, {outcome}, N_a = {len(s['sizes'])}, largest P = {int(s['sizes'].max())}, "
                      f"gammadot*t = {s['attrs']['time'] * s['attrs']['shear_rate']:.6g}, DEM {dt:.2f} s (CPU {dem_cpu:.2f} s)")
+            os.replace(pending, nxt)
             if not keep:
                 for p in (ev, enc, demlog):
                     os.remove(p)
@@ -386,9 +406,11 @@ class Segment:
             "inputs": {"config_sha256": self.ident["config_sha256"],
                        "start_snapshot_sha256": self.ident["start_snapshot_sha256"]},
             "snapshot_sha256": sha256(cur),
-            # the binaries that computed the segment (every attempt: a work folder made by
-            # other binaries is discarded, start_state)
+            # the binaries of the attempt that finished the segment; each attempt's are in its
+            # entry of "attempts", and this says whether all events came from the same ones
             "tools": self.tools_record(),
+            "tools_same_for_all_events": all(t["tools_sha256"] == self.ident["tools_sha256"]
+                                             for t in attempts if t["events"][1] > t["events"][0]),
             # every event's pair sizes P_i, P_j, outcome and cost (s): the wall time per event class
             # (dem_cpu_s: user + system CPU time of dem-encounter; null for an event run before
             # this column existed)
