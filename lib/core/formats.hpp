@@ -13,11 +13,13 @@ inline constexpr std::int64_t kPopulation = 2;
 inline constexpr std::int64_t kEncounter = 2;
 inline constexpr std::int64_t kEvent = 1;       // the event JSON of mc-schedule
 inline constexpr std::int64_t kTrajectory = 1;  // dem-encounter --trajectory
+inline constexpr std::int64_t kCheckpoint = 1;  // dem-encounter --checkpoint (JSON)
 
-// "formats: population 2, encounter 2, event 1, trajectory 1"
+// "formats: population 2, encounter 2, event 1, trajectory 1, checkpoint 1"
 inline std::string version_note() {
   return "formats: population " + std::to_string(kPopulation) + ", encounter " + std::to_string(kEncounter) +
-         ", event " + std::to_string(kEvent) + ", trajectory " + std::to_string(kTrajectory);
+         ", event " + std::to_string(kEvent) + ", trajectory " + std::to_string(kTrajectory) + ", checkpoint " +
+         std::to_string(kCheckpoint);
 }
 
 }  // namespace shearagg::formats

@@ -99,22 +99,23 @@ std::unique_ptr<FlexibleIntegrator> make_flexible_integrator(DemIntegrator integ
 }
 
 DemReport run_flexible(FlexibleState& st, FlexibleIntegrator& integrator, double duration,
-                       const std::function<bool(const FlexibleState&)>& stop) {
+                       const std::function<bool(const FlexibleState&)>& stop, double* h_io, bool initial_frame) {
   const auto wall0 = Clock::now();
   auto last_progress = wall0;
-  double h = integrator.first_step();
-  st.write_frame();
+  double h = h_io && *h_io > 0 ? *h_io : integrator.first_step();
+  if (initial_frame) st.write_frame();
   try {
     while (st.t < duration * (1 - 1e-14)) {
       const std::int64_t steps_before = st.rep.steps;  // a frame only after an accepted step
-      if (st.rep.steps + st.rep.rejected >= st.s.max_steps)
+      if (st.prior_steps + st.prior_rejected + st.rep.steps + st.rep.rejected >= st.s.max_steps)
         st.numerical("more than dem.max_steps = " + std::to_string(st.s.max_steps) + " steps");
       h = integrator.attempt(h, duration);
       if (!st.s.quiet && std::chrono::duration<double>(Clock::now() - last_progress).count() > st.s.progress_seconds) {
         last_progress = Clock::now();
+        const double total = st.encounter_duration > 0 ? st.encounter_duration : duration;
         std::fprintf(stderr, "dem-encounter: t %.4g/%.4g (%.1f%%), steps %lld (rejected %lld), contacts %zu\n", st.t,
-                     duration, 100 * st.t / duration, static_cast<long long>(st.rep.steps),
-                     static_cast<long long>(st.rep.rejected), st.contacts.size());
+                     total, 100 * st.t / total, static_cast<long long>(st.prior_steps + st.rep.steps),
+                     static_cast<long long>(st.prior_rejected + st.rep.rejected), st.contacts.size());
       }
       if (st.traj && st.rep.steps != steps_before && st.rep.steps % std::max(1, st.s.trajectory_stride) == 0)
         st.write_frame();
@@ -126,6 +127,7 @@ DemReport run_flexible(FlexibleState& st, FlexibleIntegrator& integrator, double
     throw;
   }
   st.finish(std::chrono::duration<double>(Clock::now() - wall0).count());
+  if (h_io) *h_io = h;
   return st.rep;
 }
 

@@ -60,6 +60,14 @@ struct FlexibleState {
   static constexpr double kYieldWindow = 0.05;  // 1/gammadot (~10 relaxation times of k_t)
   bool in_yield_relaxation() const { return t - last_yield_t_ < kYieldWindow; }
   bool in_run_in() const { return run_in_; }  // at the last accepted state
+  // The time of the last spring yield: carried from one leg of an encounter to the next
+  // (simulate(), stokesian_dem.hpp), since it sets the tolerance of the steps after it.
+  double last_yield_time() const { return last_yield_t_; }
+  void set_last_yield_time(double t_yield) { last_yield_t_ = t_yield; }
+  // Steps (accepted, rejected) of the encounter's earlier legs: dem.max_steps bounds the
+  // whole encounter, and the progress line counts from its start.
+  std::int64_t prior_steps = 0, prior_rejected = 0;
+  double encounter_duration = 0;  // for the progress line (0: the end of this run)
 
  private:
   double last_yield_t_ = -1e300;
@@ -87,9 +95,14 @@ class FlexibleIntegrator {
 std::unique_ptr<FlexibleIntegrator> make_flexible_integrator(DemIntegrator integrator, FlexibleState& st);
 
 // Advances st to t = duration with the integrator, or until `stop` (if given), asked
-// after every accepted step, returns true; the report of the run.
+// after every accepted step, returns true; the report of the run. The first step tries
+// *h (the integrator's first_step() if h is null or *h <= 0), and *h gets the step the
+// integrator proposes after the last one (for a later leg of the same encounter).
+// initial_frame: write a trajectory frame of the starting state (false when it is the
+// last frame of an earlier leg).
 DemReport run_flexible(FlexibleState& st, FlexibleIntegrator& integrator, double duration,
-                       const std::function<bool(const FlexibleState&)>& stop = {});
+                       const std::function<bool(const FlexibleState&)>& stop = {}, double* h = nullptr,
+                       bool initial_frame = true);
 
 // Undisturbed flow u = gammadot y e_z, omega = gammadot/2 e_x (docs/model.md section 1),
 // gammadot = 1, as a generalized velocity (6N).

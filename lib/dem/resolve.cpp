@@ -1,7 +1,11 @@
 #include "dem/resolve.hpp"
 
+#include <chrono>
+#include <filesystem>
+
 #include "core/error.hpp"
 #include "dem/ballistic.hpp"
+#include "dem/encounter_checkpoint.hpp"
 #include "dem/stokesian_dem.hpp"
 
 namespace shearagg::dem {
@@ -54,7 +58,26 @@ EncounterResult resolve_encounter(const Population& pop, const Event& ev, const 
     case DemModel::Stokesian: {
       bool capped = false;
       const double duration = opt.duration >= 0 ? opt.duration : capped_encounter_duration(ev, cfg.dem.n_rot, &capped);
-      r = resolve_stokesian(std::move(sys), ev, cfg, settings_for(cfg, opt), duration);
+      DemSettings s = settings_for(cfg, opt);
+      std::optional<EncounterCheckpoint> resume;
+      using Clock = std::chrono::steady_clock;
+      auto last_write = Clock::now();
+      if (!opt.checkpoint_path.empty()) {
+        const nlohmann::json identity = checkpoint_identity(ev, cfg, s, duration);
+        resume = read_checkpoint(opt.checkpoint_path, identity);
+        if (resume) {
+          s.resume_from = &*resume;
+          if (!s.quiet)
+            std::fprintf(stderr, "dem-encounter: continuing from %s at t = %g/gammadot (%lld steps done)\n",
+                         opt.checkpoint_path.c_str(), resume->t, static_cast<long long>(resume->report.steps));
+        }
+        s.on_leg_end = [&, identity](const EncounterCheckpoint& c) {
+          if (std::chrono::duration<double>(Clock::now() - last_write).count() < opt.checkpoint_seconds) return;
+          write_checkpoint(opt.checkpoint_path, c, identity, cfg.units());
+          last_write = Clock::now();
+        };
+      }
+      r = resolve_stokesian(std::move(sys), ev, cfg, s, duration);
       if (capped) r.diagnostics["duration_capped"] = true;
       break;
     }

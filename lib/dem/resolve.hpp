@@ -17,6 +17,12 @@ struct ResolveOptions {
   int trajectory_stride = 100;
   std::string failure_dump_path;  // JSON dump of the last state on numerical failure
   double duration = -1;           // override of the E20 duration (1/gammadot); < 0: E20
+  // Checkpoint (stokesian model; encounter_checkpoint.hpp): continue from this file if it
+  // exists (it must belong to this encounter), write it after a leg once checkpoint_seconds
+  // of wall time have passed since the start or the last write, remove it when the result
+  // is written. Empty: none.
+  std::string checkpoint_path;
+  double checkpoint_seconds = 600;
 };
 
 // The longest encounter simulated (units of 1/gammadot). The E20 duration grows as

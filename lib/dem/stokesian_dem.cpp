@@ -86,6 +86,9 @@ DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, 
   const bool networks = s.integrator == DemIntegrator::Implicit && s.rigid_networks && !cfg.springs_enabled() &&
                         sys.size() >= s.rigid_network_min_particles;
   if (s.integrator == DemIntegrator::Rigid || networks) {
+    // These run no legs (DemSettings::leg_duration), so no checkpoint of them exists.
+    if (s.resume_from)
+      fail(ErrorKind::Mismatch, "checkpoint: this encounter moves rigid clusters, which are not run in legs");
     // Rigid clusters while the yield monitor allows; a flexible window (the implicit
     // integrator) where it does not, then rigid again. A window that is followed by
     // less than kMinRigid of rigid motion doubles for the next time, so that a cluster
@@ -139,9 +142,50 @@ DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, 
       t = t_end;
     }
   } else {
-    FlexibleState st(sys, cfg, s, traj.get(), 0.0);
-    const auto integ = make_flexible_integrator(s.integrator, st);
-    rep = run_flexible(st, *integ, duration);
+    // Legs ending at the multiples of leg_duration (DemSettings::leg_duration): each a
+    // fresh FlexibleState from sys, carrying only what EncounterCheckpoint holds.
+    // Population B only: population A's flexible encounters here are below
+    // rigid_network_min_particles and last seconds, so they run in one leg, as before.
+    const double L = s.leg_duration > 0 && cfg.springs_enabled() ? s.leg_duration : duration;
+    double t = 0, h = 0, last_yield = -1e300;
+    bool first = true;
+    if (s.resume_from) {
+      const EncounterCheckpoint& c = *s.resume_from;
+      if (c.x.size() != sys.x.size())
+        fail(ErrorKind::Mismatch, "checkpoint: it has " + std::to_string(c.x.size()) + " particles, the encounter " +
+                                      std::to_string(sys.x.size()));
+      if (!(c.t > 0 && c.t < duration))
+        fail(ErrorKind::Mismatch, "checkpoint: its time " + std::to_string(c.t) +
+                                      " is not inside the encounter (duration " + std::to_string(duration) + ")");
+      sys.x = c.x;
+      sys.bonds = c.bonds;
+      t = c.t;
+      h = c.h;
+      last_yield = c.last_yield_t;
+      rep = c.report;
+    }
+    bool first_frame = true;
+    while (true) {
+      // the leg ends at the next multiple of L (t itself may sit a rounding below one)
+      const double t_end = std::min(duration, (std::floor(t / L * (1 + 1e-12)) + 1) * L);
+      FlexibleState st(sys, cfg, s, traj.get(), t);
+      st.set_last_yield_time(last_yield);
+      st.prior_steps = first && !s.resume_from ? 0 : rep.steps;
+      st.prior_rejected = first && !s.resume_from ? 0 : rep.rejected;
+      st.encounter_duration = duration;
+      const auto integ = make_flexible_integrator(s.integrator, st);
+      const DemReport leg = run_flexible(st, *integ, t_end, {}, &h, first_frame);
+      if (first && !s.resume_from) {
+        rep = leg;
+      } else {
+        rep.append(leg);
+      }
+      first = first_frame = false;
+      t = st.t;
+      last_yield = st.last_yield_time();
+      if (!(t < duration * (1 - 1e-14))) break;
+      if (s.on_leg_end) s.on_leg_end(EncounterCheckpoint{t, h, last_yield, sys.x, sys.bonds, rep});
+    }
   }
   if (traj) traj->close();
   rep.wall_seconds = std::chrono::duration<double>(Clock::now() - wall0).count();

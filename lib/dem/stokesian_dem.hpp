@@ -25,6 +25,8 @@
 
 namespace shearagg::dem {
 
+struct EncounterCheckpoint;
+
 struct DemSettings {
   // Made only from a run configuration (the schema holds every configurable default):
   // these four come from it; the caller may override any field afterwards.
@@ -94,6 +96,21 @@ struct DemSettings {
   std::string trajectory_path;    // .xyz or .xdmf/.h5 (dem/trajectory.hpp) if not empty
   int trajectory_stride = 100;    // steps between frames
   std::string failure_dump_path;  // JSON dump of the last state on numerical failure
+  // Legs (docs/dem.md "Legs and checkpoints"): every population-B encounter (the
+  // flexible integrators alone; population A's, below rigid_network_min_particles or in
+  // rigid networks, run in one piece) runs in legs that end at the multiples of
+  // leg_duration (1/gammadot), each from the
+  // state the last one ended in: positions, the contact graph with its spring states, the
+  // time, the step size the integrator proposed and the time of the last spring yield,
+  // with the hydrodynamics made afresh. That state is all there is between two legs, so an
+  // encounter stopped after a leg and resumed from it (resume_from) ends bit for bit as
+  // the uninterrupted one. A method constant, not a configuration value; 0: one leg.
+  double leg_duration = 10.0;
+  // Called after every leg but the last with the state the next leg starts from (the
+  // caller writes it: dem-encounter --checkpoint).
+  std::function<void(const EncounterCheckpoint&)> on_leg_end;
+  // The state to continue from instead of the placed pair (a checkpoint of this encounter).
+  const EncounterCheckpoint* resume_from = nullptr;
 
  private:
   DemSettings() = default;
@@ -134,6 +151,16 @@ struct DemReport {
   // Adds the counts of a later part of the same encounter (after a hand-over).
   void append(const DemReport& later);
   nlohmann::json to_json() const;
+};
+
+// The state between two legs of an encounter (DemSettings::leg_duration), internal units.
+struct EncounterCheckpoint {
+  double t = 0;                   // simulated time at the end of the leg (1/gammadot)
+  double h = 0;                   // the step size the integrator proposed next
+  double last_yield_t = -1e300;   // time of the last spring yield (FlexibleState)
+  std::vector<Vec3> x;            // particle centres (units of a)
+  std::vector<Bond> bonds;        // the contact graph, global indices, with spring states
+  DemReport report;               // the counts of the legs so far
 };
 
 // Hydrodynamic parameters of the DEM (internal units) from the run configuration.

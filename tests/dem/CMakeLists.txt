@@ -5,6 +5,7 @@ shearagg_add_bench(bench_dem_encounter SOURCES bench_dem_encounter.cpp DEPS shea
 shearagg_add_bench(bench_capture_efficiency SOURCES bench_capture_efficiency.cpp DEPS shearagg_dem)
 shearagg_add_test(test_dem_tool SOURCES test_dem_tool.cpp DEPS shearagg_population LABELS "tool;dem")
 add_dependencies(test_dem_tool dem-encounter mc-schedule population-update)
+shearagg_add_test(test_dem_checkpoint SOURCES test_dem_checkpoint.cpp DEPS shearagg_dem LABELS "unit;dem")
 shearagg_add_test(test_dem_golden SOURCES test_dem_golden.cpp DEPS shearagg_dem LABELS "regression;dem")
 shearagg_add_bench(dem_reference SOURCES dem_reference.cpp DEPS shearagg_dem)
 shearagg_add_bench(bench_dem_population SOURCES bench_dem_population.cpp DEPS shearagg_dem)

@@ -186,7 +186,7 @@ struct RunOverrides {
 // mobility solves iterative at every size / never), "verbose" (hand-overs and progress
 // on stderr), "norigid" (DemSettings::rigid_networks off: population A flexible
 // throughout), "gap=X", "settle=X", "minp=N" (DemSettings::rigid_network_gap, _settle,
-// _min_particles); "-" or empty: none.
+// _min_particles), "legs=T" (DemSettings::leg_duration; 0: one leg); "-" or empty: none.
 inline void apply_dev_flags(const std::string& flags, dem::DemSettings& s) {
   std::size_t pos = 0;
   while (pos <= flags.size()) {
@@ -202,6 +202,7 @@ inline void apply_dev_flags(const std::string& flags, dem::DemSettings& s) {
     else if (f.rfind("gap=", 0) == 0) s.rigid_network_gap = std::stod(f.substr(4));
     else if (f.rfind("settle=", 0) == 0) s.rigid_network_settle = std::stod(f.substr(7));
     else if (f.rfind("minp=", 0) == 0) s.rigid_network_min_particles = std::stoi(f.substr(5));
+    else if (f.rfind("legs=", 0) == 0) s.leg_duration = std::stod(f.substr(5));
     else if (!f.empty() && f != "-") throw std::runtime_error("unknown development flag '" + f + "'");
     pos = end + 1;
   }

@@ -105,3 +105,41 @@ TEST(DemTool, NumericalFailureExitsFiveWithADumpAndNoResult) {
   EXPECT_FALSE(fs::exists(t.d + "/r0.h5"));
   EXPECT_TRUE(fs::exists(t.d + "/r0.h5.failed.json"));
 }
+
+TEST(DemTool, CheckpointOptions) {
+  // --checkpoint on a population-B event (docs/dem.md "Legs and checkpoints"): the result
+  // is the same bytes as without it, the file is gone afterwards; a checkpoint of another
+  // encounter or a malformed one is refused naming the file; --checkpoint is for events.
+  Dir t("dem-tool-checkpoint", R"({"config_version": 1, "population": "B", "seed": 4, "system": {"n0": 6}})");
+  ASSERT_EQ(run_tool("dem-encounter", "--quiet --config run.json --snapshot s0.h5 --event e0.json --out a.h5", t.d).code,
+            0);
+  auto r = run_tool("dem-encounter",
+                    "--quiet --config run.json --snapshot s0.h5 --event e0.json --out b.h5 --checkpoint ck.json "
+                    "--checkpoint-every 0",
+                    t.d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto bytes = [&](const std::string& f) {
+    std::ifstream in(t.d + "/" + f, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(bytes("a.h5"), bytes("b.h5"));
+  EXPECT_FALSE(fs::exists(t.d + "/ck.json")) << "the checkpoint is removed with the result written";
+  // Another encounter's checkpoint (a valid file whose identity differs): exit 6, no result.
+  std::ofstream(t.d + "/ck.json")
+      << R"({"format": "shearagg-encounter-checkpoint", "format_version": 1, "identity": {"event_index": 99}})";
+  r = run_tool("dem-encounter", "--quiet --config run.json --snapshot s0.h5 --event e0.json --out c.h5 --checkpoint ck.json",
+               t.d);
+  EXPECT_EQ(r.code, 6) << r.err;
+  EXPECT_NE(r.err.find("ck.json: identity."), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("belongs to another encounter"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(t.d + "/c.h5"));
+  std::ofstream(t.d + "/ck.json") << "{not json";
+  r = run_tool("dem-encounter", "--quiet --config run.json --snapshot s0.h5 --event e0.json --out c.h5 --checkpoint ck.json",
+               t.d);
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("ck.json: not a JSON checkpoint"), std::string::npos) << r.err;
+  r = run_tool("dem-encounter", "--config run.json --snapshot s0.h5 --single --aggregate-id 0 --duration 1 --out d.h5 "
+               "--checkpoint ck2.json", t.d);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--checkpoint is for an event"), std::string::npos) << r.err;
+}

@@ -676,6 +676,64 @@ def t_resume(c):
     #    written the next snapshot; SIGTERM before run_segment.py noted the event): the resumed
     #    segment runs that event again, and its record has every event's cost.
     t_stop_before_cost(c, cfg, ref, os.path.join(base, "stop_before_cost"))
+    # 8) A stop in the middle of an encounter (the Stokesian model, population B): the
+    #    segment resumes that encounter from dem-encounter's checkpoint of its last leg and
+    #    ends as the uninterrupted segment, bit for bit.
+    t_stop_mid_encounter(c, os.path.join(base, "mid_encounter"))
+
+
+def t_stop_mid_encounter(c, d):
+    os.makedirs(d)
+    cfg_path = os.path.join(d, "config.json")
+    # n_rot 40: encounters of ~500/gammadot, ~50 legs of 10/gammadot, so that a stop lands
+    # inside one with its checkpoint written
+    json.dump({"config_version": 1, "population": "B", "seed": 31, "system": {"n0": 8}, "dem": {"n_rot": 40}},
+              open(cfg_path, "w"))
+    e0 = os.path.join(d, "e0000000.h5")
+    q = subprocess.run([os.path.join(c.bin, "population-update"), "--init", "--config", cfg_path, "--out", e0],
+                       capture_output=True, text=True)
+    check(q.returncode == 0, f"population-update --init: {q.stderr}")
+
+    def seg(name):
+        w = os.path.join(d, name)
+        return w, [PY, os.path.join(c.src, "workflow", "scripts", "run_segment.py"), "--bin-dir", c.bin,
+                   "--config", cfg_path, "--snapshot", e0, "--start", "0", "--end", "3",
+                   "--out", os.path.join(w, "e0000003.h5"), "--progress", os.path.join(w, "e0000003.json"),
+                   "--log", os.path.join(w, "segment.log"), "--work", os.path.join(w, "work"),
+                   "--keep-dir", os.path.join(w, "kept"), "--total", "3", "--checkpoint-every", "0"]
+
+    wu, cmd = seg("uninterrupted")
+    q = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    check(q.returncode == 0, f"the uninterrupted segment failed: {q.stdout[-2000:]}{q.stderr[-2000:]}")
+    wi, cmd = seg("interrupted")
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    t0 = time.time()
+    while not glob.glob(os.path.join(wi, "work", "ck*.json")):
+        if p.poll() is not None:
+            raise Fail(f"run_segment.py ended before a checkpoint was written: {p.stdout.read()[-2000:]}")
+        if time.time() - t0 > 300:
+            p.kill()
+            raise Fail("no checkpoint written in 300 s")
+        time.sleep(0.01)
+    p.send_signal(signal.SIGTERM)
+    p.wait(timeout=120)
+    cks = glob.glob(os.path.join(wi, "work", "ck*.json"))
+    check(len(cks) == 1 and not os.path.exists(os.path.join(wi, "e0000003.h5")),
+          f"after the stop: checkpoints {cks}, output written: {os.path.exists(os.path.join(wi, 'e0000003.h5'))}")
+    n = int(os.path.basename(cks[0])[2:9])
+    t_ck = json.load(open(cks[0]))["t"]
+    q = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    check(q.returncode == 0, f"the resumed segment failed: {q.stdout[-2000:]}{q.stderr[-2000:]}")
+    log = open(os.path.join(wi, "kept", f"dem{n:07d}.log")).read()
+    check(f"continuing from {cks[0]} at t = " in log, f"event {n} did not continue from its checkpoint:\n{log[-1500:]}")
+    check(same_data(snapshot_data(os.path.join(wi, "e0000003.h5")), snapshot_data(os.path.join(wu, "e0000003.h5"))),
+          "the segment resumed in mid-encounter differs from the uninterrupted one")
+    for k in range(3):
+        a, b = (open(os.path.join(w, "kept", f"enc{k:07d}.h5"), "rb").read() for w in (wu, wi))
+        check(a == b, f"encounter {k}: the result file differs from the uninterrupted one")
+    check(not glob.glob(os.path.join(wi, "kept", "ck*.json")), "a used checkpoint was kept")
+    print(f"  stop in the middle of encounter {n} (checkpoint at t = {t_ck:g}/gammadot): resumed from it, "
+          "the same encounter files and snapshot")
 
 
 def t_stop_before_cost(c, cfg, ref, d):
@@ -869,7 +927,7 @@ def t_clone(c):
     cp_event = int(snaps[0][1:8]) if len(snaps) == 1 else -1
     check(cp_event >= 25 and sorted(set(cp) - set(snaps)) == ["attempts.json", "events.json", "segment.json"],
           f"the stopped segment's checkpoint: {cp}")
-    check(all(re.fullmatch(r"(segment|attempts|events)\.json|e\d{7}\.h5", os.path.basename(f))
+    check(all(re.fullmatch(r"(segment|attempts|events)\.json|e\d{7}\.h5|ck\d{7}\.json", os.path.basename(f))
               for f in verified if "/work/" in f), f"other work/ files listed: {verified}")
     # The ignore files let in those kinds only: `git add -A` would stage the listed files and at
     # most an older intermediate snapshot of a checkpoint (the stop came before its removal).

@@ -1,5 +1,6 @@
 // dem-encounter: resolve one Monte Carlo event (docs/model.md section 5).
 #include <cmath>
+#include <filesystem>
 
 #include "core/atomic_file.hpp"
 #include "core/config.hpp"
@@ -57,6 +58,12 @@ int main(int argc, char** argv) {
   app.add_flag("--single", single, "single-aggregate mode: --aggregate-id ID alone in shear for --duration");
   app.add_option("--aggregate-id", aggregate, "id of the aggregate for --single");
   add_renamed_option(app, "--aggregate", "--aggregate-id ID");
+  app.add_option("--checkpoint", opt.checkpoint_path,
+                 "checkpoint file (JSON): continue the encounter from it if it exists, write it after a leg of the "
+                 "encounter every --checkpoint-every seconds, remove it when the result is written; the result is "
+                 "the uninterrupted one bit for bit (docs/dem.md \"Legs and checkpoints\")");
+  app.add_option("--checkpoint-every", opt.checkpoint_seconds, "wall seconds between checkpoint writes")
+      ->capture_default_str();
   app.add_flag("--quiet", quiet, "no progress on stderr");
   return run_tool(app, "dem-encounter", argc, argv, [&] {
     opt.quiet = quiet;
@@ -71,6 +78,7 @@ int main(int argc, char** argv) {
     opt.failure_dump_path = out + ".failed.json";
     std::vector<std::string> outputs = dem::trajectory_files(opt.trajectory_path);  // Usage error: bad extension
     outputs.insert(outputs.begin(), {out, opt.failure_dump_path});
+    if (!opt.checkpoint_path.empty()) outputs.push_back(opt.checkpoint_path);
     require_distinct_paths({config, snapshot, event}, outputs);
     const RunConfig cfg = load_config(config);
     // An option the chosen mode does not use is an error, not silently ignored.
@@ -85,6 +93,13 @@ int main(int argc, char** argv) {
           fail(ErrorKind::Usage, std::string(o) + " needs the stokesian model: the " + setting_name(model) +
                                      " model has no time steps (it moves j rigidly to its first contact)");
     }
+    if (!opt.checkpoint_path.empty() && (single || model != DemModel::Stokesian))
+      fail(ErrorKind::Usage, "--checkpoint is for an event with the stokesian model (not --single, not " +
+                                 std::string(setting_name(model)) + ")");
+    if (app.count("--checkpoint-every") && opt.checkpoint_path.empty())
+      fail(ErrorKind::Usage, "--checkpoint-every needs --checkpoint");
+    if (!(std::isfinite(opt.checkpoint_seconds) && opt.checkpoint_seconds >= 0))
+      fail(ErrorKind::Usage, "--checkpoint-every must be a finite time >= 0 (seconds)");
     if (app.count("--stride") && opt.trajectory_path.empty())
       fail(ErrorKind::Usage, "--stride sets the steps between trajectory frames: it needs --trajectory");
     require_writable_folder(out);  // before the simulation, not after it
@@ -113,10 +128,14 @@ int main(int argc, char** argv) {
     try {
       r = dem::resolve_encounter(pop, ev, cfg, opt);
     } catch (const Error& e) {
-      if (e.kind() != ErrorKind::Mismatch) throw;
+      // a checkpoint of another encounter names itself
+      if (e.kind() != ErrorKind::Mismatch ||
+          (!opt.checkpoint_path.empty() && std::string(e.what()).rfind(opt.checkpoint_path + ":", 0) == 0))
+        throw;
       fail(ErrorKind::Mismatch, event + " and " + snapshot + ": " + e.what());
     }
     write_encounter(out, r);
+    if (!opt.checkpoint_path.empty()) std::filesystem::remove(opt.checkpoint_path);  // used up
     // Wall time is not part of the result file (identical inputs, identical bytes).
     if (!quiet && r.wall_seconds >= 0) std::cerr << "dem-encounter: wall time " << r.wall_seconds << " s\n";
   });

@@ -13,8 +13,9 @@ to the last segment whose record matches its files, each link continuing the one
 
 A segment stopped half-way (a session's end) keeps its state in `work/e<end>/`: its
 `segment.json` (which start snapshot and configuration it continues, by sha256), the
-`attempts.json` and `events.json` of its attempts, and its last intermediate snapshot
-`e<n>.h5`. That is the chain's checkpoint if its segment starts where the verified chain
+`attempts.json` and `events.json` of its attempts, its last intermediate snapshot
+`e<n>.h5` and, if the encounter of event n was stopped after a leg, dem-encounter's
+checkpoint `ck<n>.json`. That is the chain's checkpoint if its segment starts where the verified chain
 ends; run_segment.py resumes from it on any machine (and checks the snapshot again).
 
 Snakemake 7.21 decides by modification times: a job whose inputs are newer than its outputs
@@ -160,7 +161,8 @@ class Chain:
             if not snaps:
                 return None  # nothing computed yet: nothing worth keeping
             last, snap = max(snaps)
-            files = [marker] + [os.path.join(d, x) for x in ("attempts.json", "events.json")
+            # and dem-encounter's checkpoint of the event in progress (event `last`), if any
+            files = [marker] + [os.path.join(d, x) for x in ("attempts.json", "events.json", f"ck{last:07d}.json")
                                 if os.path.isfile(os.path.join(d, x))] + [snap]
             return seg["end"], files, last
         return None

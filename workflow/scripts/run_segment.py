@@ -149,6 +149,16 @@ class Segment:
         self.last_cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
         return time.monotonic() - t0
 
+    def dem_model(self):
+        """dem.model of the run configuration (the schema's default: stokesian)."""
+        try:
+            with open(self.a.config, encoding="utf-8") as f:
+                cfg = json.load(f)
+        except (OSError, ValueError) as e:
+            raise WorkflowScriptError(f"cannot read {self.a.config}: {e}") from None
+        dem = cfg.get("dem") if isinstance(cfg, dict) else None
+        return dem.get("model", "stokesian") if isinstance(dem, dict) else "stokesian"
+
     # -- resume ---------------------------------------------------------------
     def start_state(self):
         """(event, path) to continue from: the start snapshot or a valid intermediate one."""
@@ -327,6 +337,12 @@ class Segment:
         t0 = time.monotonic()
         started = now_iso()
         n, cur = self.start_state()
+        # dem-encounter's checkpoint of the event in progress (stokesian model: work/ck<n>.json,
+        # docs/dem.md "Legs and checkpoints"): only the one of event n can continue
+        stokesian = self.dem_model() == "stokesian"
+        for old in glob.glob(os.path.join(a.work, "ck*.json")):
+            if os.path.basename(old) != f"ck{n:07d}.json":
+                os.remove(old)
         self.load_events(n)
         self.begin_attempt(n)
         resumed = n if n != a.start else None
@@ -356,8 +372,10 @@ class Segment:
             self.run("mc-schedule", ["--config", a.config, "--snapshot", cur, "--out", ev], n)
             with open(ev, encoding="utf-8") as f:
                 pair_sizes = [int(x) for x in json.load(f)["sizes"]]
+            ck = (["--checkpoint", os.path.join(a.work, f"ck{n:07d}.json"), "--checkpoint-every",
+                   repr(a.checkpoint_every)] if stokesian else [])
             dt = self.run("dem-encounter", ["--config", a.config, "--snapshot", cur, "--event", ev,
-                                            "--out", enc], n, stderr_path=demlog)
+                                            "--out", enc] + ck, n, stderr_path=demlog)
             dem_wall += dt
             dem_cpu = self.last_cpu
             self.run("population-update", ["--config", a.config, "--snapshot", cur, "--event", ev,
@@ -472,6 +490,9 @@ def main():
     ap.add_argument("--keep-dir", default=None,
                     help="move the per-event files here on success (default: <rdir>/encounters/e<start>-e<end> "
                          "if SHEARAGG_KEEP_ENCOUNTERS=1, else delete them)")
+    ap.add_argument("--checkpoint-every", type=float, default=600.0,
+                    help="wall seconds between dem-encounter's checkpoints of a long encounter (stokesian model; "
+                         "default 600)")
     ap.add_argument("--total", type=int, default=None, help="events of the whole run (progress only; "
                     "default SHEARAGG_TOTAL_EVENTS)")
     ap.add_argument("--label", default=None, help="run label for messages (default '<run> <pop> r<k>' from the path)")

@@ -1,0 +1,169 @@
+#include "dem/encounter_checkpoint.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+
+namespace shearagg::dem {
+
+namespace {
+
+nlohmann::json vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+[[noreturn]] void bad(const std::string& path, const std::string& field, const std::string& why) {
+  fail(ErrorKind::Input, path + ": " + field + ": " + why);
+}
+
+const nlohmann::json& at(const nlohmann::json& j, const char* key, const std::string& path, const std::string& where) {
+  if (!j.is_object() || !j.contains(key)) bad(path, where + key, "missing");
+  return j.at(key);
+}
+
+double num(const nlohmann::json& j, const char* key, const std::string& path, const std::string& where = "") {
+  const auto& v = at(j, key, path, where);
+  if (!v.is_number()) bad(path, where + key, "not a number");
+  return v.get<double>();
+}
+
+std::int64_t integer(const nlohmann::json& j, const char* key, const std::string& path, const std::string& where = "") {
+  const auto& v = at(j, key, path, where);
+  if (!v.is_number_integer()) bad(path, where + key, "not an integer");
+  return v.get<std::int64_t>();
+}
+
+Vec3 vec3(const nlohmann::json& v, const std::string& path, const std::string& field) {
+  if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
+    bad(path, field, "not a vector of three numbers");
+  return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
+}
+
+nlohmann::json report_json(const DemReport& r) {
+  return {{"steps", r.steps},
+          {"rejected", r.rejected},
+          {"contacts_formed", r.contacts_formed},
+          {"contacts_broken", r.contacts_broken},
+          {"yields", r.yields},
+          {"min_gap_seen", r.min_gap_seen},
+          {"far_field_builds", r.far_field_builds},
+          {"far_field_rotations", r.far_field_rotations},
+          {"iterative_solves", r.iterative_solves},
+          {"iterative_fallbacks", r.iterative_fallbacks},
+          {"limited_by", r.limited_by},
+          {"rejected_by", r.rejected_by},
+          {"steps_in_run_in", r.steps_in_run_in},
+          {"steps_after_yield", r.steps_after_yield},
+          {"simulated_time", r.simulated_time},
+          {"wall_seconds", r.wall_seconds}};
+}
+
+DemReport report_from(const nlohmann::json& j, const std::string& path) {
+  const std::string w = "report.";
+  DemReport r;
+  r.steps = integer(j, "steps", path, w);
+  r.rejected = integer(j, "rejected", path, w);
+  r.contacts_formed = static_cast<int>(integer(j, "contacts_formed", path, w));
+  r.contacts_broken = static_cast<int>(integer(j, "contacts_broken", path, w));
+  r.yields = static_cast<int>(integer(j, "yields", path, w));
+  r.min_gap_seen = num(j, "min_gap_seen", path, w);
+  r.far_field_builds = integer(j, "far_field_builds", path, w);
+  r.far_field_rotations = integer(j, "far_field_rotations", path, w);
+  r.iterative_solves = integer(j, "iterative_solves", path, w);
+  r.iterative_fallbacks = integer(j, "iterative_fallbacks", path, w);
+  const auto& lb = at(j, "limited_by", path, w);
+  const auto& rb = at(j, "rejected_by", path, w);
+  if (!lb.is_array() || lb.size() != r.limited_by.size()) bad(path, w + "limited_by", "not an array of 3 counts");
+  if (!rb.is_array() || rb.size() != r.rejected_by.size()) bad(path, w + "rejected_by", "not an array of 5 counts");
+  for (size_t i = 0; i < r.limited_by.size(); ++i) r.limited_by[i] = lb[i].get<std::int64_t>();
+  for (size_t i = 0; i < r.rejected_by.size(); ++i) r.rejected_by[i] = rb[i].get<std::int64_t>();
+  r.steps_in_run_in = integer(j, "steps_in_run_in", path, w);
+  r.steps_after_yield = integer(j, "steps_after_yield", path, w);
+  r.simulated_time = num(j, "simulated_time", path, w);
+  r.wall_seconds = num(j, "wall_seconds", path, w);
+  return r;
+}
+
+}  // namespace
+
+nlohmann::json checkpoint_identity(const Event& ev, const RunConfig& cfg, const DemSettings& s, double duration) {
+  return {{"event_index", ev.event_index},   {"event_digest", ev.digest},
+          {"snapshot_digest", ev.snapshot_digest}, {"config_digest", cfg.digest},
+          {"integrator", setting_name(s.integrator)}, {"leg_duration", s.leg_duration},
+          {"duration", duration}};
+}
+
+void write_checkpoint(const std::string& path, const EncounterCheckpoint& c, const nlohmann::json& identity,
+                      const Units& u) {
+  nlohmann::json d;
+  d["format"] = kCheckpointFormat;
+  d["format_version"] = kCheckpointVersion;
+  d["identity"] = identity;
+  d["units"] = {{"length", "a (particle radius)"},
+                {"time", "1/gammadot"},
+                {"a_m", u.length},
+                {"gammadot_per_s", 1.0 / u.time}};
+  d["t"] = c.t;
+  d["h"] = c.h;
+  d["last_yield_t"] = c.last_yield_t;
+  d["x"] = nlohmann::json::array();
+  for (const auto& p : c.x) d["x"].push_back(vec(p));
+  d["bonds"] = nlohmann::json::array();
+  for (const auto& b : c.bonds)
+    d["bonds"].push_back({{"p", b.p},
+                          {"q", b.q},
+                          {"has_springs", b.has_springs},
+                          {"rod_p", vec(b.rod_p)},
+                          {"rod_q", vec(b.rod_q)},
+                          {"torsion", b.torsion}});
+  d["report"] = report_json(c.report);
+  write_text_atomically(path, d.dump() + "\n");
+}
+
+std::optional<EncounterCheckpoint> read_checkpoint(const std::string& path, const nlohmann::json& identity) {
+  if (!std::filesystem::exists(path)) return std::nullopt;
+  nlohmann::json d;
+  try {
+    d = nlohmann::json::parse(read_text_file(path));
+  } catch (const nlohmann::json::exception& e) {
+    fail(ErrorKind::Input, path + ": not a JSON checkpoint (" + e.what() + ")");
+  }
+  if (!d.is_object() || d.value("format", "") != kCheckpointFormat) bad(path, "format", "not an encounter checkpoint");
+  if (integer(d, "format_version", path) != kCheckpointVersion)
+    bad(path, "format_version", "version " + d["format_version"].dump() + ", this build reads " +
+                                    std::to_string(kCheckpointVersion));
+  const auto& id = at(d, "identity", path, "");
+  for (const auto& [key, want] : identity.items())
+    if (!id.contains(key) || id.at(key) != want)
+      fail(ErrorKind::Mismatch, path + ": identity." + key + " is " + (id.contains(key) ? id.at(key).dump() : "missing") +
+                                    ", this encounter's is " + want.dump() +
+                                    ": the checkpoint belongs to another encounter (remove it to start afresh)");
+  EncounterCheckpoint c;
+  c.t = num(d, "t", path);
+  c.h = num(d, "h", path);
+  c.last_yield_t = num(d, "last_yield_t", path);
+  const auto& xs = at(d, "x", path, "");
+  if (!xs.is_array()) bad(path, "x", "not an array");
+  for (size_t i = 0; i < xs.size(); ++i) c.x.push_back(vec3(xs[i], path, "x[" + std::to_string(i) + "]"));
+  const auto& bs = at(d, "bonds", path, "");
+  if (!bs.is_array()) bad(path, "bonds", "not an array");
+  for (size_t i = 0; i < bs.size(); ++i) {
+    const std::string w = "bonds[" + std::to_string(i) + "].";
+    Bond b;
+    b.p = static_cast<int>(integer(bs[i], "p", path, w));
+    b.q = static_cast<int>(integer(bs[i], "q", path, w));
+    const auto& hs = at(bs[i], "has_springs", path, w);
+    if (!hs.is_boolean()) bad(path, w + "has_springs", "not a boolean");
+    b.has_springs = hs.get<bool>();
+    b.rod_p = vec3(at(bs[i], "rod_p", path, w), path, w + "rod_p");
+    b.rod_q = vec3(at(bs[i], "rod_q", path, w), path, w + "rod_q");
+    b.torsion = num(bs[i], "torsion", path, w);
+    if (b.p < 0 || b.q < 0 || b.p >= static_cast<int>(c.x.size()) || b.q >= static_cast<int>(c.x.size()) || b.p == b.q)
+      bad(path, w + "p/q", "not two different particles of the checkpoint");
+    c.bonds.push_back(b);
+  }
+  c.report = report_from(at(d, "report", path, ""), path);
+  return c;
+}
+
+}  // namespace shearagg::dem

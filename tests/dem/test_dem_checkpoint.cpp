@@ -1,0 +1,179 @@
+// Legs and checkpoints of an encounter (DemSettings::leg_duration, dem/encounter_checkpoint.hpp;
+// docs/dem.md "Legs and checkpoints"): an encounter stopped after a leg and resumed from
+// its checkpoint, written to a file and read back, ends bit for bit as the uninterrupted
+// one; a checkpoint of another encounter or a malformed one is refused, naming the field.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include "core/error.hpp"
+#include "dem/encounter_checkpoint.hpp"
+#include "reference_cases.hpp"
+
+using namespace shearagg;
+using namespace shearagg::testing;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Interrupted {};  // thrown by on_leg_end: the stop of a session's end, after a leg
+
+// A three-particle population-B cluster meeting a monomer over its whole E20 duration
+// (~112/gammadot: eleven legs of 10/gammadot), captured by the bench offset.
+ReferenceCase b_case() { return whole_encounter("checkpoint-3+1-B", "B", 3, 1); }
+
+void expect_same_bonds(const std::vector<Bond>& a, const std::vector<Bond>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].p, b[k].p);
+    EXPECT_EQ(a[k].q, b[k].q);
+    EXPECT_EQ(a[k].has_springs, b[k].has_springs);
+    EXPECT_EQ(a[k].rod_p, b[k].rod_p) << "bond " << k;
+    EXPECT_EQ(a[k].rod_q, b[k].rod_q) << "bond " << k;
+    EXPECT_EQ(a[k].torsion, b[k].torsion) << "bond " << k;
+  }
+}
+
+std::string scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("shearagg-" + name + "-" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d.string();
+}
+
+}  // namespace
+
+TEST(DemCheckpoint, AnEncounterResumedFromACheckpointFileEndsBitForBitAsTheUninterruptedOne) {
+  const ReferenceCase c = b_case();
+  const RunConfig cfg = dem_config("B");
+  // Uninterrupted, recording the state after every leg.
+  dem::DemSettings s = dem::DemSettings::from_config(cfg);
+  std::vector<dem::EncounterCheckpoint> legs;
+  s.on_leg_end = [&](const dem::EncounterCheckpoint& ck) { legs.push_back(ck); };
+  auto ref = make_system(c.xi, c.xj, true);
+  const dem::DemReport rr = dem::simulate(ref, c.duration, cfg, s);
+  ASSERT_EQ(static_cast<int>(legs.size()), static_cast<int>(std::ceil(c.duration / s.leg_duration)) - 1)
+      << "one checkpoint at every multiple of leg_duration inside the encounter";
+  ASSERT_FALSE(ref.bonds.empty()) << "the case must end with bonds (springs) for the comparison to mean much";
+
+  // Stopped after the fourth leg (the stop throws out of simulate, as a signal would end
+  // the process), the checkpoint written to a file and read back.
+  const std::string dir = scratch("checkpoint");
+  const std::string path = dir + "/ck.json";
+  Event ev;  // the identity only needs to be the same on both sides
+  ev.event_index = 7;
+  ev.digest = "d";
+  const nlohmann::json id = dem::checkpoint_identity(ev, cfg, s, c.duration);
+  {
+    dem::DemSettings si = dem::DemSettings::from_config(cfg);
+    int n = 0;
+    si.on_leg_end = [&](const dem::EncounterCheckpoint& ck) {
+      dem::write_checkpoint(path, ck, id, cfg.units());
+      if (++n == 4) throw Interrupted{};
+    };
+    auto sys = make_system(c.xi, c.xj, true);
+    EXPECT_THROW(dem::simulate(sys, c.duration, cfg, si), Interrupted);
+  }
+  const auto ck = dem::read_checkpoint(path, id);
+  ASSERT_TRUE(ck.has_value());
+  EXPECT_EQ(ck->t, legs[3].t);
+  EXPECT_EQ(ck->x, legs[3].x) << "positions read back exactly";
+  EXPECT_EQ(ck->report.steps, legs[3].report.steps);
+
+  // Resumed: the same final state, bit for bit, and the same counts.
+  dem::DemSettings sr = dem::DemSettings::from_config(cfg);
+  sr.resume_from = &*ck;
+  auto res = make_system(c.xi, c.xj, true);
+  const dem::DemReport rs = dem::simulate(res, c.duration, cfg, sr);
+  EXPECT_EQ(res.x, ref.x) << "final positions differ from the uninterrupted run";
+  expect_same_bonds(res.bonds, ref.bonds);
+  EXPECT_EQ(rs.steps, rr.steps);
+  EXPECT_EQ(rs.rejected, rr.rejected);
+  EXPECT_EQ(rs.far_field_builds, rr.far_field_builds);
+  EXPECT_EQ(rs.contacts_formed, rr.contacts_formed);
+  EXPECT_EQ(rs.simulated_time, rr.simulated_time);
+  fs::remove_all(dir);
+}
+
+TEST(DemCheckpoint, TheComparisonSeesAStateThatIsNotTheLegsEnd) {
+  // The resume above is not equal by construction: the same checkpoint with one position
+  // moved by 1e-9 a ends elsewhere.
+  const ReferenceCase c = b_case();
+  const RunConfig cfg = dem_config("B");
+  dem::DemSettings s = dem::DemSettings::from_config(cfg);
+  std::vector<dem::EncounterCheckpoint> legs;
+  s.on_leg_end = [&](const dem::EncounterCheckpoint& ck) { legs.push_back(ck); };
+  auto ref = make_system(c.xi, c.xj, true);
+  dem::simulate(ref, c.duration, cfg, s);
+  ASSERT_GE(legs.size(), 4u);
+  dem::EncounterCheckpoint moved = legs[3];
+  moved.x[0].x() += 1e-9;
+  dem::DemSettings sr = dem::DemSettings::from_config(cfg);
+  sr.resume_from = &moved;
+  auto res = make_system(c.xi, c.xj, true);
+  dem::simulate(res, c.duration, cfg, sr);
+  EXPECT_NE(res.x, ref.x);
+}
+
+TEST(DemCheckpoint, PopulationAEncountersRunInOneLeg) {
+  // Population A's flexible encounters (below rigid_network_min_particles) are unchanged
+  // by the legs: no checkpoint is offered, and the result is the one-leg result.
+  const ReferenceCase c = whole_encounter("checkpoint-3+1-A", "A", 3, 1);
+  const RunConfig cfg = dem_config("A");
+  dem::DemSettings s = dem::DemSettings::from_config(cfg);
+  int calls = 0;
+  s.on_leg_end = [&](const dem::EncounterCheckpoint&) { ++calls; };
+  auto a = make_system(c.xi, c.xj, false);
+  dem::simulate(a, c.duration, cfg, s);
+  EXPECT_EQ(calls, 0);
+  dem::DemSettings one = dem::DemSettings::from_config(cfg);
+  one.leg_duration = 0;
+  auto b = make_system(c.xi, c.xj, false);
+  dem::simulate(b, c.duration, cfg, one);
+  EXPECT_EQ(a.x, b.x);
+}
+
+TEST(DemCheckpoint, ACheckpointOfAnotherEncounterOrAMalformedOneIsRefused) {
+  const RunConfig cfg = dem_config("B");
+  const dem::DemSettings s = dem::DemSettings::from_config(cfg);
+  const std::string dir = scratch("checkpoint-bad");
+  const std::string path = dir + "/ck.json";
+  Event ev;
+  ev.event_index = 7;
+  ev.digest = "d";
+  EXPECT_FALSE(dem::read_checkpoint(path, dem::checkpoint_identity(ev, cfg, s, 100.0)).has_value())
+      << "no file: nothing to continue from";
+  dem::EncounterCheckpoint ck;
+  ck.t = 10;
+  ck.h = 1e-3;
+  ck.x = {Vec3(0, 0, 0), Vec3(2, 0, 0)};
+  ck.bonds = {dem::new_bond(ck.x, 0, 1, true)};
+  dem::write_checkpoint(path, ck, dem::checkpoint_identity(ev, cfg, s, 100.0), cfg.units());
+  Event other = ev;
+  other.event_index = 8;
+  try {
+    dem::read_checkpoint(path, dem::checkpoint_identity(other, cfg, s, 100.0));
+    ADD_FAILURE() << "a checkpoint of event 7 was accepted for event 8";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Mismatch);
+    EXPECT_NE(std::string(e.what()).find(path + ": identity.event_index is 7"), std::string::npos) << e.what();
+  }
+  // A field broken by hand: named.
+  std::string text;
+  {
+    std::ifstream in(path);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const auto pos = text.find("\"torsion\":");
+  ASSERT_NE(pos, std::string::npos);
+  std::ofstream(path) << text.substr(0, pos) << "\"torsion\":\"x\"" << text.substr(text.find_first_of(",}", pos));
+  try {
+    dem::read_checkpoint(path, dem::checkpoint_identity(ev, cfg, s, 100.0));
+    ADD_FAILURE() << "a malformed checkpoint was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Input);
+    EXPECT_NE(std::string(e.what()).find(path + ": bonds[0].torsion: not a number"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
