@@ -36,6 +36,21 @@ void expect_same_bonds(const std::vector<Bond>& a, const std::vector<Bond>& b) {
   }
 }
 
+// The encounter uninterrupted, with the state after every leg.
+struct Recorded {
+  dem::EncounterSystem sys;
+  dem::DemReport report;
+  std::vector<dem::EncounterCheckpoint> legs;
+};
+Recorded run_recording_legs(const ReferenceCase& c, const RunConfig& cfg) {
+  Recorded r;
+  dem::DemSettings s = dem::DemSettings::from_config(cfg);
+  s.on_leg_end = [&](const dem::EncounterCheckpoint& ck) { r.legs.push_back(ck); };
+  r.sys = make_system(c.xi, c.xj, true);
+  r.report = dem::simulate(r.sys, c.duration, cfg, s);
+  return r;
+}
+
 std::string scratch(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("shearagg-" + name + "-" + std::to_string(::getpid()));
   fs::create_directories(d);
@@ -48,11 +63,11 @@ TEST(DemCheckpoint, AnEncounterResumedFromACheckpointFileEndsBitForBitAsTheUnint
   const ReferenceCase c = b_case();
   const RunConfig cfg = dem_config("B");
   // Uninterrupted, recording the state after every leg.
-  dem::DemSettings s = dem::DemSettings::from_config(cfg);
-  std::vector<dem::EncounterCheckpoint> legs;
-  s.on_leg_end = [&](const dem::EncounterCheckpoint& ck) { legs.push_back(ck); };
-  auto ref = make_system(c.xi, c.xj, true);
-  const dem::DemReport rr = dem::simulate(ref, c.duration, cfg, s);
+  const dem::DemSettings s = dem::DemSettings::from_config(cfg);
+  const Recorded rec = run_recording_legs(c, cfg);
+  const auto& legs = rec.legs;
+  const auto& ref = rec.sys;
+  const dem::DemReport& rr = rec.report;
   ASSERT_EQ(static_cast<int>(legs.size()), static_cast<int>(std::ceil(c.duration / s.leg_duration)) - 1)
       << "one checkpoint at every multiple of leg_duration inside the encounter";
   ASSERT_FALSE(ref.bonds.empty()) << "the case must end with bonds (springs) for the comparison to mean much";
@@ -101,19 +116,15 @@ TEST(DemCheckpoint, TheComparisonSeesAStateThatIsNotTheLegsEnd) {
   // moved by 1e-9 a ends elsewhere.
   const ReferenceCase c = b_case();
   const RunConfig cfg = dem_config("B");
-  dem::DemSettings s = dem::DemSettings::from_config(cfg);
-  std::vector<dem::EncounterCheckpoint> legs;
-  s.on_leg_end = [&](const dem::EncounterCheckpoint& ck) { legs.push_back(ck); };
-  auto ref = make_system(c.xi, c.xj, true);
-  dem::simulate(ref, c.duration, cfg, s);
-  ASSERT_GE(legs.size(), 4u);
-  dem::EncounterCheckpoint moved = legs[3];
+  const Recorded rec = run_recording_legs(c, cfg);
+  ASSERT_GE(rec.legs.size(), 4u);
+  dem::EncounterCheckpoint moved = rec.legs[3];
   moved.x[0].x() += 1e-9;
   dem::DemSettings sr = dem::DemSettings::from_config(cfg);
   sr.resume_from = &moved;
   auto res = make_system(c.xi, c.xj, true);
   dem::simulate(res, c.duration, cfg, sr);
-  EXPECT_NE(res.x, ref.x);
+  EXPECT_NE(res.x, rec.sys.x);
 }
 
 TEST(DemCheckpoint, PopulationAEncountersRunInOneLeg) {
