@@ -11,6 +11,8 @@ jobs: 64                 # jobs queued at once; 2 populations x 3 realizations u
 latency-wait: 120        # shared file systems can be slow to show new files
 rerun-incomplete: true   # a job killed by the scheduler is redone, its partial outputs discarded
 keep-going: true         # one failed realization does not stop the others
+restart-times: 3         # a segment killed at its time limit is submitted again and continues from its
+                         # work/ folder and the checkpoint of its encounter (docs/workflow.md, "Cluster")
 printshellcmds: false
 max-jobs-per-second: 5
 max-status-checks-per-second: 1
