@@ -31,7 +31,11 @@ analysis:
   fractal_min_size: 8
   plot_every: 10
 resources:
-  segment_minutes_per_event: 3.0
+  # SLURM only (a local run ignores it). B's events of 65-128 particles cost 3.3 CPU min
+  # each in the committed records and grow as N^2.4, so 8 min per event asks ~6.7 h per
+  # 50-event segment; a segment stopped at its limit continues from its checkpoint
+  # (workflow/profiles/slurm: restart-times; docs/workflow.md "Cluster").
+  segment_minutes_per_event: 8.0
   segment_mem_mb: 4000
 model:
   config_version: 1
