@@ -77,7 +77,15 @@ EncounterResult resolve_encounter(const Population& pop, const Event& ev, const 
           last_write = Clock::now();
         };
       }
-      r = resolve_stokesian(std::move(sys), ev, cfg, s, duration);
+      try {
+        r = resolve_stokesian(std::move(sys), ev, cfg, s, duration);
+      } catch (const Error& e) {
+        // simulate() refuses a checkpoint that does not fit the encounter: name the file
+        const std::string what = e.what();
+        if (resume && e.kind() == ErrorKind::Mismatch && what.rfind("checkpoint: ", 0) == 0)
+          fail(ErrorKind::Mismatch, opt.checkpoint_path + ": " + what.substr(12));
+        throw;
+      }
       if (capped) r.diagnostics["duration_capped"] = true;
       break;
     }

@@ -96,15 +96,15 @@ struct DemSettings {
   std::string trajectory_path;    // .xyz or .xdmf/.h5 (dem/trajectory.hpp) if not empty
   int trajectory_stride = 100;    // steps between frames
   std::string failure_dump_path;  // JSON dump of the last state on numerical failure
-  // Legs (docs/dem.md "Legs and checkpoints"): every population-B encounter (the
-  // flexible integrators alone; population A's, below rigid_network_min_particles or in
-  // rigid networks, run in one piece) runs in legs that end at the multiples of
-  // leg_duration (1/gammadot), each from the
-  // state the last one ended in: positions, the contact graph with its spring states, the
-  // time, the step size the integrator proposed and the time of the last spring yield,
-  // with the hydrodynamics made afresh. That state is all there is between two legs, so an
-  // encounter stopped after a leg and resumed from it (resume_from) ends bit for bit as
-  // the uninterrupted one. A method constant, not a configuration value; 0: one leg.
+  // Legs (docs/dem.md "Legs and checkpoints"): every population-B encounter (the flexible
+  // integrators alone; population A's, below rigid_network_min_particles or in rigid
+  // networks, run in one piece) runs in legs that end at the multiples of leg_duration
+  // (1/gammadot), each from the state the last one ended in: positions, the contact graph
+  // with its spring states, the time, the step size the integrator proposed and the time
+  // of the last spring yield, with the hydrodynamics made afresh. That state is all there
+  // is between two legs, so an encounter stopped after a leg and resumed from it
+  // (resume_from) ends bit for bit as the uninterrupted one. A method constant, not a
+  // configuration value; 0: one leg.
   double leg_duration = 10.0;
   // Called after every leg but the last with the state the next leg starts from (the
   // caller writes it: dem-encounter --checkpoint).

@@ -135,7 +135,12 @@ int main(int argc, char** argv) {
       fail(ErrorKind::Mismatch, event + " and " + snapshot + ": " + e.what());
     }
     write_encounter(out, r);
-    if (!opt.checkpoint_path.empty()) std::filesystem::remove(opt.checkpoint_path);  // used up
+    if (!opt.checkpoint_path.empty()) {  // used up; a checkpoint left behind is only refused later
+      std::error_code ec;
+      std::filesystem::remove(opt.checkpoint_path, ec);
+      if (ec)
+        std::cerr << "dem-encounter: warning: cannot remove " << opt.checkpoint_path << ": " << ec.message() << "\n";
+    }
     // Wall time is not part of the result file (identical inputs, identical bytes).
     if (!quiet && r.wall_seconds >= 0) std::cerr << "dem-encounter: wall time " << r.wall_seconds << " s\n";
   });
