@@ -732,6 +732,10 @@ def t_stop_mid_encounter(c, d):
         a, b = (open(os.path.join(w, "kept", f"enc{k:07d}.h5"), "rb").read() for w in (wu, wi))
         check(a == b, f"encounter {k}: the result file differs from the uninterrupted one")
     check(not glob.glob(os.path.join(wi, "kept", "ck*.json")), "a used checkpoint was kept")
+    r = json.load(open(os.path.join(wi, "e0000003.json")))
+    check(r["encounters_resumed"] == [{"event": n, "from_gammadot_t": t_ck, "begun_by_attempt": 1}]
+          and json.load(open(os.path.join(wu, "e0000003.json")))["encounters_resumed"] == [],
+          f"the record does not name the resumed encounter: {r.get('encounters_resumed')}")
     print(f"  stop in the middle of encounter {n} (checkpoint at t = {t_ck:g}/gammadot): resumed from it, "
           "the same encounter files and snapshot")
 

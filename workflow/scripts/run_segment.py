@@ -372,8 +372,19 @@ class Segment:
             self.run("mc-schedule", ["--config", a.config, "--snapshot", cur, "--out", ev], n)
             with open(ev, encoding="utf-8") as f:
                 pair_sizes = [int(x) for x in json.load(f)["sizes"]]
-            ck = (["--checkpoint", os.path.join(a.work, f"ck{n:07d}.json"), "--checkpoint-every",
-                   repr(a.checkpoint_every)] if stokesian else [])
+            ckpath = os.path.join(a.work, f"ck{n:07d}.json")
+            ck = ["--checkpoint", ckpath, "--checkpoint-every", repr(a.checkpoint_every)] if stokesian else []
+            # An encounter continued from a checkpoint was begun by an earlier attempt (the
+            # last one before this): the record says which, so its first legs' binaries are known.
+            resumed_enc = None
+            if stokesian and os.path.isfile(ckpath):
+                try:
+                    with open(ckpath, encoding="utf-8") as f:
+                        t_ck = float(json.load(f)["t"])
+                except (OSError, ValueError, KeyError, TypeError):
+                    t_ck = None  # dem-encounter itself refuses a bad file, naming it
+                if t_ck is not None and len(self.attempts) >= 2:
+                    resumed_enc = {"from_gammadot_t": t_ck, "begun_by_attempt": self.attempts[-2]["attempt"]}
             dt = self.run("dem-encounter", ["--config", a.config, "--snapshot", cur, "--event", ev,
                                             "--out", enc] + ck, n, stderr_path=demlog)
             dem_wall += dt
@@ -383,8 +394,11 @@ class Segment:
             s = read_snapshot(pending)
             outcome = s["history"]["outcome"][-1]
             outcomes[outcome] += 1
-            self.add_event({"event": n, "sizes": pair_sizes, "outcome": outcome, "dem_wall_s": round(dt, 3),
-                            "dem_cpu_s": round(dem_cpu, 3), "wall_s": round(time.monotonic() - t_ev, 3)})
+            entry = {"event": n, "sizes": pair_sizes, "outcome": outcome, "dem_wall_s": round(dt, 3),
+                     "dem_cpu_s": round(dem_cpu, 3), "wall_s": round(time.monotonic() - t_ev, 3)}
+            if resumed_enc:
+                entry["encounter_resumed"] = resumed_enc
+            self.add_event(entry)
             self.say(f"event {n}: pair {pair_sizes[0]}+{pair_sizes[1]}, {outcome}, N_a = {len(s['sizes'])}, largest P = {int(s['sizes'].max())}, "
                      f"gammadot*t = {s['attrs']['time'] * s['attrs']['shear_rate']:.6g}, DEM {dt:.2f} s (CPU {dem_cpu:.2f} s)")
             os.replace(pending, nxt)
@@ -435,6 +449,11 @@ class Segment:
             "event_costs": [[e["event"], e["sizes"][0], e["sizes"][1], e["outcome"], e["dem_wall_s"],
                              e.get("dem_cpu_s"), e["wall_s"]] for e in sorted(self.events, key=lambda e: e["event"])],
             "event_costs_columns": ["event", "size_i", "size_j", "outcome", "dem_wall_s", "dem_cpu_s", "wall_s"],
+            # events whose encounter continued from dem-encounter's checkpoint: from which
+            # time, and the attempt (with its binaries, "attempts") that began it; its dem
+            # times above are those of the continuation only
+            "encounters_resumed": [dict(e["encounter_resumed"], event=e["event"]) for e in
+                                   sorted(self.events, key=lambda e: e["event"]) if e.get("encounter_resumed")],
         }
         if Counter(rows) != outcomes + Counter(r for t in attempts[:-1] for r in
                                                 rows[t["events"][0] - a.start:t["events"][1] - a.start]):
