@@ -1,7 +1,9 @@
 #include "dem/encounter_checkpoint.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -75,8 +77,14 @@ DemReport report_from(const nlohmann::json& j, const std::string& path) {
   const auto& rb = at(j, "rejected_by", path, w);
   if (!lb.is_array() || lb.size() != r.limited_by.size()) bad(path, w + "limited_by", "not an array of 3 counts");
   if (!rb.is_array() || rb.size() != r.rejected_by.size()) bad(path, w + "rejected_by", "not an array of 5 counts");
-  for (size_t i = 0; i < r.limited_by.size(); ++i) r.limited_by[i] = lb[i].get<std::int64_t>();
-  for (size_t i = 0; i < r.rejected_by.size(); ++i) r.rejected_by[i] = rb[i].get<std::int64_t>();
+  for (size_t i = 0; i < r.limited_by.size(); ++i) {
+    if (!lb[i].is_number_integer()) bad(path, w + "limited_by", "not an array of 3 counts");
+    r.limited_by[i] = lb[i].get<std::int64_t>();
+  }
+  for (size_t i = 0; i < r.rejected_by.size(); ++i) {
+    if (!rb[i].is_number_integer()) bad(path, w + "rejected_by", "not an array of 5 counts");
+    r.rejected_by[i] = rb[i].get<std::int64_t>();
+  }
   r.steps_in_run_in = integer(j, "steps_in_run_in", path, w);
   r.steps_after_yield = integer(j, "steps_after_yield", path, w);
   r.simulated_time = num(j, "simulated_time", path, w);
@@ -120,7 +128,8 @@ void write_checkpoint(const std::string& path, const EncounterCheckpoint& c, con
   write_text_atomically(path, d.dump() + "\n");
 }
 
-std::optional<EncounterCheckpoint> read_checkpoint(const std::string& path, const nlohmann::json& identity) {
+std::optional<EncounterCheckpoint> read_checkpoint(const std::string& path, const nlohmann::json& identity,
+                                                   bool springs) {
   if (!std::filesystem::exists(path)) return std::nullopt;
   nlohmann::json d;
   try {
@@ -128,7 +137,9 @@ std::optional<EncounterCheckpoint> read_checkpoint(const std::string& path, cons
   } catch (const nlohmann::json::exception& e) {
     fail(ErrorKind::Input, path + ": not a JSON checkpoint (" + e.what() + ")");
   }
-  if (!d.is_object() || d.value("format", "") != kCheckpointFormat) bad(path, "format", "not an encounter checkpoint");
+  if (!d.is_object() || !d.contains("format") || !d["format"].is_string() ||
+      d["format"].get<std::string>() != kCheckpointFormat)
+    bad(path, "format", "not an encounter checkpoint");
   if (integer(d, "format_version", path) != kCheckpointVersion)
     bad(path, "format_version", "version " + d["format_version"].dump() + ", this build reads " +
                                     std::to_string(kCheckpointVersion));
@@ -147,6 +158,7 @@ std::optional<EncounterCheckpoint> read_checkpoint(const std::string& path, cons
   for (size_t i = 0; i < xs.size(); ++i) c.x.push_back(vec3(xs[i], path, "x[" + std::to_string(i) + "]"));
   const auto& bs = at(d, "bonds", path, "");
   if (!bs.is_array()) bad(path, "bonds", "not an array");
+  std::set<std::pair<int, int>> seen;
   for (size_t i = 0; i < bs.size(); ++i) {
     const std::string w = "bonds[" + std::to_string(i) + "].";
     Bond b;
@@ -158,8 +170,15 @@ std::optional<EncounterCheckpoint> read_checkpoint(const std::string& path, cons
     b.rod_p = vec3(at(bs[i], "rod_p", path, w), path, w + "rod_p");
     b.rod_q = vec3(at(bs[i], "rod_q", path, w), path, w + "rod_q");
     b.torsion = num(bs[i], "torsion", path, w);
-    if (b.p < 0 || b.q < 0 || b.p >= static_cast<int>(c.x.size()) || b.q >= static_cast<int>(c.x.size()) || b.p == b.q)
-      bad(path, w + "p/q", "not two different particles of the checkpoint");
+    if (b.p < 0 || b.q >= static_cast<int>(c.x.size()) || b.p >= b.q)
+      bad(path, w + "p/q", "not two particles p < q of the checkpoint");
+    if (!seen.insert({b.p, b.q}).second) bad(path, w + "p/q", "the pair is given twice");
+    if (b.has_springs != springs)
+      bad(path, w + "has_springs", springs ? "false, but the population's bonds have springs"
+                                           : "true, but the population's bonds have no springs");
+    for (const auto& [rod, name] : {std::pair{&b.rod_p, "rod_p"}, std::pair{&b.rod_q, "rod_q"}})
+      if (springs && !(std::fabs(rod->norm() - 1.0) <= 1e-6))  // the contact model's own bound
+        bad(path, w + name, "not a unit vector");
     c.bonds.push_back(b);
   }
   c.report = report_from(at(d, "report", path, ""), path);

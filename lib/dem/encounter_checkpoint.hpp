@@ -31,8 +31,11 @@ void write_checkpoint(const std::string& path, const EncounterCheckpoint& c, con
                       const Units& units);
 
 // The checkpoint at `path` if the file exists (nullopt if not). Error(Input) for an
-// unreadable or malformed file, Error(Mismatch) for one of another encounter (naming the
+// unreadable or malformed file (naming the file and the field: also a bond whose springs
+// do not match `springs`, the population's contact model, a rod that is not a unit
+// vector, a pair given twice), Error(Mismatch) for one of another encounter (naming the
 // file and the first identity key that differs).
-std::optional<EncounterCheckpoint> read_checkpoint(const std::string& path, const nlohmann::json& identity);
+std::optional<EncounterCheckpoint> read_checkpoint(const std::string& path, const nlohmann::json& identity,
+                                                   bool springs);
 
 }  // namespace shearagg::dem

@@ -1,5 +1,6 @@
 #include "dem/flexible.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -65,10 +66,11 @@ void FlexibleState::numerical(const std::string& what) {
   if (traj) traj->discard();
   std::string where;
   if (!s.failure_dump_path.empty() &&
-      write_failure_dump(s.failure_dump_path, {what, t, rep.steps, rep.rejected, &x, &contacts}, cfg.units()))
+      write_failure_dump(s.failure_dump_path,
+                         {what, t, prior_steps + rep.steps, prior_rejected + rep.rejected, &x, &contacts}, cfg.units()))
     where = " (last state written to " + s.failure_dump_path + ")";
   fail(ErrorKind::Numerical, "numerical failure at t = " + std::to_string(t) + "/gammadot, step " +
-                                 std::to_string(rep.steps) + ": " + what + where);
+                                 std::to_string(prior_steps + rep.steps) + ": " + what + where);
 }
 
 void FlexibleState::finish(double wall_seconds) {
@@ -103,10 +105,16 @@ DemReport run_flexible(FlexibleState& st, FlexibleIntegrator& integrator, double
   const auto wall0 = Clock::now();
   auto last_progress = wall0;
   double h = h_io && *h_io > 0 ? *h_io : integrator.first_step();
+  // The step handed on to a later leg: the controller's, not the proposal after the last
+  // step was clipped to land on `duration` (that proposal scales with the clipped length).
+  double h_in = h;
+  bool clipped = false;
   if (initial_frame) st.write_frame();
   try {
     while (st.t < duration * (1 - 1e-14)) {
       const std::int64_t steps_before = st.rep.steps;  // a frame only after an accepted step
+      h_in = h;
+      clipped = duration - st.t < h;
       if (st.prior_steps + st.prior_rejected + st.rep.steps + st.rep.rejected >= st.s.max_steps)
         st.numerical("more than dem.max_steps = " + std::to_string(st.s.max_steps) + " steps");
       h = integrator.attempt(h, duration);
@@ -127,7 +135,7 @@ DemReport run_flexible(FlexibleState& st, FlexibleIntegrator& integrator, double
     throw;
   }
   st.finish(std::chrono::duration<double>(Clock::now() - wall0).count());
-  if (h_io) *h_io = h;
+  if (h_io) *h_io = clipped ? std::max(h, h_in) : h;
   return st.rep;
 }
 

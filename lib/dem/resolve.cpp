@@ -64,7 +64,7 @@ EncounterResult resolve_encounter(const Population& pop, const Event& ev, const 
       auto last_write = Clock::now();
       if (!opt.checkpoint_path.empty()) {
         const nlohmann::json identity = checkpoint_identity(ev, cfg, s, duration);
-        resume = read_checkpoint(opt.checkpoint_path, identity);
+        resume = read_checkpoint(opt.checkpoint_path, identity, cfg.springs_enabled());
         if (resume) {
           s.resume_from = &*resume;
           if (!s.quiet)

@@ -90,7 +90,7 @@ TEST(DemCheckpoint, AnEncounterResumedFromACheckpointFileEndsBitForBitAsTheUnint
     auto sys = make_system(c.xi, c.xj, true);
     EXPECT_THROW(dem::simulate(sys, c.duration, cfg, si), Interrupted);
   }
-  const auto ck = dem::read_checkpoint(path, id);
+  const auto ck = dem::read_checkpoint(path, id, true);
   ASSERT_TRUE(ck.has_value());
   EXPECT_EQ(ck->t, legs[3].t);
   EXPECT_EQ(ck->x, legs[3].x) << "positions read back exactly";
@@ -153,7 +153,7 @@ TEST(DemCheckpoint, ACheckpointOfAnotherEncounterOrAMalformedOneIsRefused) {
   Event ev;
   ev.event_index = 7;
   ev.digest = "d";
-  EXPECT_FALSE(dem::read_checkpoint(path, dem::checkpoint_identity(ev, cfg, s, 100.0)).has_value())
+  EXPECT_FALSE(dem::read_checkpoint(path, dem::checkpoint_identity(ev, cfg, s, 100.0), true).has_value())
       << "no file: nothing to continue from";
   dem::EncounterCheckpoint ck;
   ck.t = 10;
@@ -164,7 +164,7 @@ TEST(DemCheckpoint, ACheckpointOfAnotherEncounterOrAMalformedOneIsRefused) {
   Event other = ev;
   other.event_index = 8;
   try {
-    dem::read_checkpoint(path, dem::checkpoint_identity(other, cfg, s, 100.0));
+    dem::read_checkpoint(path, dem::checkpoint_identity(other, cfg, s, 100.0), true);
     ADD_FAILURE() << "a checkpoint of event 7 was accepted for event 8";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::Mismatch);
@@ -180,11 +180,27 @@ TEST(DemCheckpoint, ACheckpointOfAnotherEncounterOrAMalformedOneIsRefused) {
   ASSERT_NE(pos, std::string::npos);
   std::ofstream(path) << text.substr(0, pos) << "\"torsion\":\"x\"" << text.substr(text.find_first_of(",}", pos));
   try {
-    dem::read_checkpoint(path, dem::checkpoint_identity(ev, cfg, s, 100.0));
+    dem::read_checkpoint(path, dem::checkpoint_identity(ev, cfg, s, 100.0), true);
     ADD_FAILURE() << "a malformed checkpoint was accepted";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::Input);
     EXPECT_NE(std::string(e.what()).find(path + ": bonds[0].torsion: not a number"), std::string::npos) << e.what();
   }
+  // Bonds that the contact model would refuse are refused here, naming the field: springs
+  // of the other population, a pair given twice.
+  dem::write_checkpoint(path, ck, dem::checkpoint_identity(ev, cfg, s, 100.0), cfg.units());
+  EXPECT_THROW(
+      {
+        try {
+          dem::read_checkpoint(path, dem::checkpoint_identity(ev, cfg, s, 100.0), false);
+        } catch (const Error& e) {
+          EXPECT_NE(std::string(e.what()).find(path + ": bonds[0].has_springs"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      Error);
+  ck.bonds.push_back(ck.bonds[0]);
+  dem::write_checkpoint(path, ck, dem::checkpoint_identity(ev, cfg, s, 100.0), cfg.units());
+  EXPECT_THROW(dem::read_checkpoint(path, dem::checkpoint_identity(ev, cfg, s, 100.0), true), Error);
   fs::remove_all(dir);
 }
