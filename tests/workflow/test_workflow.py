@@ -705,18 +705,23 @@ def t_stop_mid_encounter(c, d):
     wu, cmd = seg("uninterrupted")
     q = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     check(q.returncode == 0, f"the uninterrupted segment failed: {q.stdout[-2000:]}{q.stderr[-2000:]}")
-    wi, cmd = seg("interrupted")
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    t0 = time.time()
-    while not glob.glob(os.path.join(wi, "work", "ck*.json")):
-        if p.poll() is not None:
-            raise Fail(f"run_segment.py ended before a checkpoint was written: {p.stdout.read()[-2000:]}")
-        if time.time() - t0 > 300:
-            p.kill()
-            raise Fail("no checkpoint written in 300 s")
-        time.sleep(0.01)
-    p.send_signal(signal.SIGTERM)
-    p.wait(timeout=120)
+
+    def stop_after_checkpoint(name):
+        w, cmd = seg(name)
+        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        t0 = time.time()
+        while not glob.glob(os.path.join(w, "work", "ck*.json")):
+            if p.poll() is not None:
+                raise Fail(f"run_segment.py ended before a checkpoint was written: {p.stdout.read()[-2000:]}")
+            if time.time() - t0 > 300:
+                p.kill()
+                raise Fail("no checkpoint written in 300 s")
+            time.sleep(0.01)
+        p.send_signal(signal.SIGTERM)
+        p.wait(timeout=120)
+        return w, cmd
+
+    wi, cmd = stop_after_checkpoint("interrupted")
     cks = glob.glob(os.path.join(wi, "work", "ck*.json"))
     check(len(cks) == 1 and not os.path.exists(os.path.join(wi, "e0000003.h5")),
           f"after the stop: checkpoints {cks}, output written: {os.path.exists(os.path.join(wi, 'e0000003.h5'))}")
@@ -733,11 +738,27 @@ def t_stop_mid_encounter(c, d):
         check(a == b, f"encounter {k}: the result file differs from the uninterrupted one")
     check(not glob.glob(os.path.join(wi, "kept", "ck*.json")), "a used checkpoint was kept")
     r = json.load(open(os.path.join(wi, "e0000003.json")))
-    check(r["encounters_resumed"] == [{"event": n, "from_gammadot_t": t_ck, "begun_by_attempt": 1}]
+    check(r["encounters_resumed"] == [{"event": n, "from_gammadot_t": t_ck, "begun_by_attempts": [1]}]
           and json.load(open(os.path.join(wu, "e0000003.json")))["encounters_resumed"] == [],
           f"the record does not name the resumed encounter: {r.get('encounters_resumed')}")
     print(f"  stop in the middle of encounter {n} (checkpoint at t = {t_ck:g}/gammadot): resumed from it, "
           "the same encounter files and snapshot")
+    # A checkpoint that dem-encounter refuses (here: its event digest altered, as after a
+    # change of mc-schedule's output) is removed and the encounter run from its start.
+    wr, cmd = stop_after_checkpoint("refused")
+    ck = glob.glob(os.path.join(wr, "work", "ck*.json"))[0]
+    doc = json.load(open(ck))
+    doc["identity"]["event_digest"] = "0" * 16
+    json.dump(doc, open(ck, "w"))
+    q = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    check(q.returncode == 0, f"the segment with a refused checkpoint failed: {q.stdout[-2000:]}{q.stderr[-2000:]}")
+    check(f"dem-encounter refused {ck}" in q.stdout and "the encounter starts again" in q.stdout,
+          f"no word of the refused checkpoint:\n{q.stdout[-2000:]}")
+    check(same_data(snapshot_data(os.path.join(wr, "e0000003.h5")), snapshot_data(os.path.join(wu, "e0000003.h5"))),
+          "the segment whose checkpoint was refused differs from the uninterrupted one")
+    check(json.load(open(os.path.join(wr, "e0000003.json")))["encounters_resumed"] == [],
+          "an encounter run from its start is listed as resumed")
+    print("  a refused checkpoint: removed with a word, the encounter run from its start, the same snapshot")
 
 
 def t_stop_before_cost(c, cfg, ref, d):

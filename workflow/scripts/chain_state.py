@@ -159,7 +159,7 @@ class Chain:
                 if n and start < int(n.group(1)) <= seg["end"]:
                     snaps.append((int(n.group(1)), p))
             if not snaps:
-                return None  # nothing computed yet: nothing worth keeping
+                continue  # nothing computed yet: nothing worth keeping
             last, snap = max(snaps)
             # and dem-encounter's checkpoint of the event in progress (event `last`), if any
             files = [marker] + [os.path.join(d, x) for x in ("attempts.json", "events.json", f"ck{last:07d}.json")
@@ -214,18 +214,24 @@ def _git(*args):
 
 
 def stage(run_dir, files):
-    """git add the chains' files; git rm --cached what git tracks under a chain's work/ that
-    is not among them (an older checkpoint, or the folder of a segment finished since)."""
-    keep = {os.path.normpath(f) for f in files}
+    """git add the chains' files (those still there: a running segment may have replaced its
+    last snapshot since they were listed), then git rm --cached what git tracks under a
+    chain's work/ that is not among them (an older checkpoint, or the folder of a segment
+    finished since). Returns (added, unstaged)."""
+    present = [f for f in files if os.path.isfile(f)]
+    for f in sorted(set(files) - set(present)):
+        print(f"chain_state: {f}: gone since it was listed (a segment still running?), not staged", file=sys.stderr)
+    for i in range(0, len(present), 200):
+        _git("add", "--", *present[i:i + 200])
+    top = _git("rev-parse", "--show-toplevel").strip()
+    keep = {os.path.realpath(f) for f in present}
     stale = []
     for rd in chains(run_dir):
-        w = os.path.join(rd, "work")
-        stale += [f for f in _git("ls-files", "-z", "--", w).split("\0") if f and os.path.normpath(f) not in keep]
+        tracked = _git("ls-files", "-z", "--full-name", "--", os.path.join(rd, "work")).split("\0")
+        stale += [os.path.join(top, f) for f in tracked if f and os.path.realpath(os.path.join(top, f)) not in keep]
     for i in range(0, len(stale), 200):
         _git("rm", "--cached", "-q", "--", *stale[i:i + 200])
-    for i in range(0, len(files), 200):
-        _git("add", "--", *files[i:i + 200])
-    return stale
+    return present, stale
 
 
 def main(argv):
@@ -250,11 +256,11 @@ def main(argv):
             print(f)
     elif argv[1] == "stage":
         try:
-            stale = stage(argv[2], listed)
+            added, stale = stage(argv[2], listed)
         except (OSError, RuntimeError) as e:
             print(f"chain_state: {e}", file=sys.stderr)
             return 1
-        print(f"chain_state: staged {len(listed)} file(s)" + (f", unstaged {len(stale)} old work/ file(s)" if stale else ""))
+        print(f"chain_state: staged {len(added)} file(s)" + (f", unstaged {len(stale)} old work/ file(s)" if stale else ""))
     return 0
 
 

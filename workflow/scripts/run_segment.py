@@ -70,6 +70,7 @@ class Segment:
         self.exe = {}  # the copies of the tools in work/bin that the segment runs (freeze_tools)
         self.src = {}  # where they were copied from
         self.t_attempt = time.monotonic()
+        self.last_returncode, self.last_stderr = None, ""  # of the last tool run (run)
 
     def say(self, msg, console=False):
         line = f"[{now_iso()}] {msg}"
@@ -139,6 +140,7 @@ class Segment:
             raise WorkflowScriptError(
                 f"cannot run {cmd[0]}: not found (set bin_dir in the workflow config to the folder "
                 "of the shearagg executables, e.g. build/tools)") from None
+        self.last_returncode, self.last_stderr = p.returncode, errtext
         if p.returncode != 0:
             tail = errtext.strip().splitlines()[-5:]
             raise WorkflowScriptError(
@@ -188,10 +190,14 @@ class Segment:
         # (main: that event runs again)
         for tmp in glob.glob(os.path.join(a.work, ".*.tmp*")) + glob.glob(os.path.join(a.work, "pending-e*.h5")):
             os.remove(tmp)
+        # The earlier attempts get the binaries of the segment.json they ran under, saved
+        # before segment.json names this attempt's (a stop in between must not credit these
+        # binaries with their events).
+        self.load_attempts(self.earlier_tools)
+        self.save_attempts()
         write_json(marker, ident)
         self.freeze_tools(ident["tools_sha256"])
         self.ident = ident
-        self.load_attempts(self.earlier_tools)
         self.load_events(a.start)
         best = (a.start, a.snapshot)
         t_start = list(start["history"]["time"])
@@ -279,8 +285,8 @@ class Segment:
         self.events = [e for e in self.events if e["event"] != entry["event"]] + [entry]
         try:
             write_json(self.events_path(), self.events)
-        except OSError as e:
-            self.say(f"cannot write {self.events_path()}: {e}")
+        except OSError as e:  # the event is not done without its cost (main: it runs again)
+            raise WorkflowScriptError(f"cannot write {self.events_path()}: {e}") from None
 
     def begin_attempt(self, n):
         self.attempts.append({"attempt": len(self.attempts) + 1, "status": "running", "from_event": n,
@@ -383,10 +389,26 @@ class Segment:
                         t_ck = float(json.load(f)["t"])
                 except (OSError, ValueError, KeyError, TypeError):
                     t_ck = None  # dem-encounter itself refuses a bad file, naming it
-                if t_ck is not None and len(self.attempts) >= 2:
-                    resumed_enc = {"from_gammadot_t": t_ck, "begun_by_attempt": self.attempts[-2]["attempt"]}
-            dt = self.run("dem-encounter", ["--config", a.config, "--snapshot", cur, "--event", ev,
-                                            "--out", enc] + ck, n, stderr_path=demlog)
+                # the earlier attempts that were in this event when they ended
+                begun = [t["attempt"] for t in self.attempts[:-1] if int(t.get("to_event", -1)) == n]
+                if t_ck is not None:
+                    resumed_enc = {"from_gammadot_t": t_ck, "begun_by_attempts": begun}
+            dem_args = ["--config", a.config, "--snapshot", cur, "--event", ev, "--out", enc] + ck
+            try:
+                dt = self.run("dem-encounter", dem_args, n, stderr_path=demlog)
+            except WorkflowScriptError:
+                # A checkpoint that dem-encounter refuses as another encounter's (exit 6 naming
+                # it: e.g. the event file differs after a change of mc-schedule) would stop every
+                # retry: it is removed and the encounter run from its start.
+                if not (ck and self.last_returncode == 6 and f"{ckpath}: " in self.last_stderr
+                        and os.path.isfile(ckpath)):
+                    raise
+                self.say(f"event {n}: dem-encounter refused {ckpath} ("
+                         + self.last_stderr.strip().splitlines()[-1] + "); removed, the encounter starts again",
+                         console=True)
+                os.remove(ckpath)
+                resumed_enc = None
+                dt = self.run("dem-encounter", dem_args, n, stderr_path=demlog)
             dem_wall += dt
             dem_cpu = self.last_cpu
             self.run("population-update", ["--config", a.config, "--snapshot", cur, "--event", ev,
@@ -441,8 +463,10 @@ class Segment:
             # the binaries of the attempt that finished the segment; each attempt's are in its
             # entry of "attempts", and this says whether all events came from the same ones
             "tools": self.tools_record(),
-            "tools_same_for_all_events": all(t["tools_sha256"] == self.ident["tools_sha256"]
-                                             for t in attempts if t["events"][1] > t["events"][0]),
+            "tools_same_for_all_events": all(
+                t["tools_sha256"] == self.ident["tools_sha256"] for t in attempts
+                if t["events"][1] > t["events"][0] or any(t["attempt"] in e.get("encounter_resumed", {}).get(
+                    "begun_by_attempts", []) for e in self.events)),
             # every event's pair sizes P_i, P_j, outcome and cost (s): the wall time per event class
             # (dem_cpu_s: user + system CPU time of dem-encounter; null for an event run before
             # this column existed)
@@ -450,8 +474,8 @@ class Segment:
                              e.get("dem_cpu_s"), e["wall_s"]] for e in sorted(self.events, key=lambda e: e["event"])],
             "event_costs_columns": ["event", "size_i", "size_j", "outcome", "dem_wall_s", "dem_cpu_s", "wall_s"],
             # events whose encounter continued from dem-encounter's checkpoint: from which
-            # time, and the attempt (with its binaries, "attempts") that began it; its dem
-            # times above are those of the continuation only
+            # time, and the earlier attempts (with their binaries, "attempts") that were in it
+            # when they ended; its dem times above are those of the continuation only
             "encounters_resumed": [dict(e["encounter_resumed"], event=e["event"]) for e in
                                    sorted(self.events, key=lambda e: e["event"]) if e.get("encounter_resumed")],
         }
