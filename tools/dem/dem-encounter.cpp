@@ -103,6 +103,7 @@ int main(int argc, char** argv) {
     if (app.count("--stride") && opt.trajectory_path.empty())
       fail(ErrorKind::Usage, "--stride sets the steps between trajectory frames: it needs --trajectory");
     require_writable_folder(out);  // before the simulation, not after it
+    if (!opt.checkpoint_path.empty()) require_writable_folder(opt.checkpoint_path);
     const Population pop = read_population(snapshot);
     check_run_invariants(pop, snapshot);
     if (single) {
