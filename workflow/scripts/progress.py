@@ -6,8 +6,9 @@ Usage: /usr/bin/python3 workflow/scripts/progress.py [--costs] results/quick   (
 --costs adds the cost per event class: per variant and pair size P_i + P_j (classes 2, 3-4, 5-8, ...),
 the events, their mean DEM and wall time and the total wall time (the records' event_costs,
 format_version 3; segments without them are left out and counted).
-Reads only finished segment records (<variant>/r<k>/progress/*.json) and the running segments'
-logs (logs/segment/*.log), so it is safe to call while the workflow runs.
+Reads only finished segment records (<variant>/r<k>/progress/*.json), the running segments'
+logs (logs/segment/*.log) and dem-encounter's checkpoints of the encounters in progress
+(work/e<end>/ck<n>.json), so it is safe to call while the workflow runs.
 """
 import glob
 import json
@@ -87,6 +88,16 @@ def main(argv):
         for work in glob.glob(os.path.join(rd, "work", "e*")):
             log = os.path.join(run_dir, "logs", "segment", f"{pop}_{real}_{os.path.basename(work)}.log")
             running = last_line(log)
+            # the encounter in progress, if dem-encounter has written its checkpoint
+            for ck in glob.glob(os.path.join(work, "ck*.json")):
+                try:
+                    with open(ck, encoding="utf-8") as f:
+                        d = json.load(f)
+                    running += (f"\n         event {int(os.path.basename(ck)[2:9])}: its encounter checkpointed at "
+                                f"t = {d['t']:.4g} of {d['identity']['duration']:.4g}/gammadot, "
+                                f"{d['report']['steps']} steps")
+                except (OSError, ValueError, KeyError, TypeError):
+                    pass
         rows.append((pop, real, last, len(recs), sum(r["wall_s"] for r in recs), running))
     if not rows:
         print(f"{run_dir}: no realization started yet")
