@@ -1,5 +1,6 @@
 #include "dem/encounter_checkpoint.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -7,6 +8,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/json_text.hpp"
 
 namespace shearagg::dem {
 
@@ -33,6 +35,16 @@ std::int64_t integer(const nlohmann::json& j, const char* key, const std::string
   const auto& v = at(j, key, path, where);
   if (!v.is_number_integer()) bad(path, where + key, "not an integer");
   return v.get<std::int64_t>();
+}
+
+// Every object of the file holds only the fields this build writes (docs/formats.md: unknown
+// fields are refused, as in every reader of the project's files).
+void only(const nlohmann::json& j, std::initializer_list<const char*> known, const std::string& path,
+          const std::string& where) {
+  if (!j.is_object()) bad(path, where.empty() ? "(top level)" : where.substr(0, where.size() - 1), "not an object");
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (std::none_of(known.begin(), known.end(), [&](const char* k) { return it.key() == k; }))
+      bad(path, where + it.key(), "unknown field");
 }
 
 Vec3 vec3(const nlohmann::json& v, const std::string& path, const std::string& field) {
@@ -62,6 +74,11 @@ nlohmann::json report_json(const DemReport& r) {
 
 DemReport report_from(const nlohmann::json& j, const std::string& path) {
   const std::string w = "report.";
+  only(j,
+       {"steps", "rejected", "contacts_formed", "contacts_broken", "yields", "min_gap_seen", "far_field_builds",
+        "far_field_rotations", "iterative_solves", "iterative_fallbacks", "limited_by", "rejected_by",
+        "steps_in_run_in", "steps_after_yield", "simulated_time", "wall_seconds"},
+       path, w);
   DemReport r;
   r.steps = integer(j, "steps", path, w);
   r.rejected = integer(j, "rejected", path, w);
@@ -131,24 +148,27 @@ void write_checkpoint(const std::string& path, const EncounterCheckpoint& c, con
 std::optional<EncounterCheckpoint> read_checkpoint(const std::string& path, const nlohmann::json& identity,
                                                    bool springs) {
   if (!std::filesystem::exists(path)) return std::nullopt;
-  nlohmann::json d;
-  try {
-    d = nlohmann::json::parse(read_text_file(path));
-  } catch (const nlohmann::json::exception& e) {
-    fail(ErrorKind::Input, path + ": not a JSON checkpoint (" + e.what() + ")");
-  }
+  // the project's strict reader: a duplicate key or a number beyond a double is an error
+  const nlohmann::json d = parse_json_text(read_text_file(path), path, ErrorKind::Input);
   if (!d.is_object() || !d.contains("format") || !d["format"].is_string() ||
       d["format"].get<std::string>() != kCheckpointFormat)
     bad(path, "format", "not an encounter checkpoint");
   if (integer(d, "format_version", path) != kCheckpointVersion)
     bad(path, "format_version", "version " + d["format_version"].dump() + ", this build reads " +
                                     std::to_string(kCheckpointVersion));
+  only(d, {"format", "format_version", "identity", "units", "t", "h", "last_yield_t", "x", "bonds", "report"}, path,
+       "");
+  only(at(d, "units", path, ""), {"length", "time", "a_m", "gammadot_per_s"}, path, "units.");
   const auto& id = at(d, "identity", path, "");
+  if (!id.is_object()) bad(path, "identity", "not an object");
+  const auto mismatch = [&](const std::string& key, const std::string& have, const std::string& want) {
+    fail(ErrorKind::Mismatch, path + ": identity." + key + " is " + have + ", this encounter's is " + want +
+                                  ": the checkpoint belongs to another encounter (remove it to start afresh)");
+  };
   for (const auto& [key, want] : identity.items())
-    if (!id.contains(key) || id.at(key) != want)
-      fail(ErrorKind::Mismatch, path + ": identity." + key + " is " + (id.contains(key) ? id.at(key).dump() : "missing") +
-                                    ", this encounter's is " + want.dump() +
-                                    ": the checkpoint belongs to another encounter (remove it to start afresh)");
+    if (!id.contains(key) || id.at(key) != want) mismatch(key, id.contains(key) ? id.at(key).dump() : "missing", want.dump());
+  for (auto it = id.begin(); it != id.end(); ++it)  // a key this build does not write: another build's encounter
+    if (!identity.contains(it.key())) mismatch(it.key(), it.value().dump(), "not defined");
   EncounterCheckpoint c;
   c.t = num(d, "t", path);
   c.h = num(d, "h", path);
@@ -161,6 +181,7 @@ std::optional<EncounterCheckpoint> read_checkpoint(const std::string& path, cons
   std::set<std::pair<int, int>> seen;
   for (size_t i = 0; i < bs.size(); ++i) {
     const std::string w = "bonds[" + std::to_string(i) + "].";
+    only(bs[i], {"p", "q", "has_springs", "rod_p", "rod_q", "torsion"}, path, w);
     Bond b;
     b.p = static_cast<int>(integer(bs[i], "p", path, w));
     b.q = static_cast<int>(integer(bs[i], "q", path, w));

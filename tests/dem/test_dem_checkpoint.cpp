@@ -204,3 +204,56 @@ TEST(DemCheckpoint, ACheckpointOfAnotherEncounterOrAMalformedOneIsRefused) {
   EXPECT_THROW(dem::read_checkpoint(path, dem::checkpoint_identity(ev, cfg, s, 100.0), true), Error);
   fs::remove_all(dir);
 }
+
+// As every reader of the project's files (docs/formats.md): a field this build does not
+// write, at any level, and a duplicate key are refused, naming the file and the field; a
+// key in the identity that this build does not define is another build's encounter (a
+// mismatch, which the workflow answers by starting the encounter afresh).
+TEST(DemCheckpoint, UnknownFieldsAndDuplicateKeysAreRefused) {
+  const RunConfig cfg = dem_config("B");
+  const dem::DemSettings s = dem::DemSettings::from_config(cfg);
+  const std::string dir = scratch("checkpoint-strict");
+  const std::string path = dir + "/ck.json";
+  Event ev;
+  ev.event_index = 3;
+  ev.digest = "d";
+  const auto identity = dem::checkpoint_identity(ev, cfg, s, 100.0);
+  dem::EncounterCheckpoint ck;
+  ck.t = 10;
+  ck.h = 1e-3;
+  ck.x = {Vec3(0, 0, 0), Vec3(2, 0, 0)};
+  ck.bonds = {dem::new_bond(ck.x, 0, 1, true)};
+  dem::write_checkpoint(path, ck, identity, cfg.units());
+  std::string text;
+  {
+    std::ifstream in(path);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  ASSERT_TRUE(dem::read_checkpoint(path, identity, true).has_value()) << "the unedited file reads";
+  struct Edit {
+    std::string find, insert, message;
+    ErrorKind kind;
+  };
+  const std::vector<Edit> edits = {
+      {"{\"bonds\":", "{\"extra\":1,\"bonds\":", path + ": extra: unknown field", ErrorKind::Input},
+      {"\"torsion\":", "\"torsionx\":0,\"torsion\":", path + ": bonds[0].torsionx: unknown field", ErrorKind::Input},
+      {"\"steps\":", "\"stepz\":1,\"steps\":", path + ": report.stepz: unknown field", ErrorKind::Input},
+      {"\"a_m\":", "\"b_m\":1,\"a_m\":", path + ": units.b_m: unknown field", ErrorKind::Input},
+      {"\"t\":", "\"t\":1.0,\"t\":", "duplicate key", ErrorKind::Input},
+      {"\"identity\":{", "\"identity\":{\"zz\":1,", path + ": identity.zz is 1", ErrorKind::Mismatch},
+  };
+  for (const Edit& e : edits) {
+    const auto pos = text.find(e.find);
+    ASSERT_NE(pos, std::string::npos) << e.find;
+    std::ofstream(path) << text.substr(0, pos) << e.insert << text.substr(pos + e.find.size());
+    try {
+      dem::read_checkpoint(path, identity, true);
+      ADD_FAILURE() << "accepted with " << e.insert;
+    } catch (const Error& err) {
+      EXPECT_EQ(err.kind(), e.kind) << err.what();
+      EXPECT_NE(std::string(err.what()).find(e.message), std::string::npos) << err.what();
+      EXPECT_NE(std::string(err.what()).find(path), std::string::npos) << err.what();
+    }
+  }
+  fs::remove_all(dir);
+}
