@@ -14,6 +14,9 @@ CHECK is one of
            exactly the result of an uninterrupted run; finished segments are not recomputed
   clone    a run stopped by SIGTERM, committed to a scratch git repository and cloned (fresh
            modification times, no .snakemake) continues without redoing its finished segments
+  chain-end tiny_chain_end.yaml: chains end where gammadot t reaches end_gammadot_t (after
+           end_min_events), the same as the run without the rule up to there; copies after; a
+           raised rule continues them
   variants tiny_variants.yaml (A, and B at 5 and 10 1/s): complete outputs for every variant, the
            B variants share seeds and events, their times scale with 1/gammadot
   slurm    tiny_slurm.yaml run locally and through the SLURM profile on a one-node SLURM
@@ -1123,6 +1126,89 @@ def D_read_history(path):
     return {k: [r[k] for r in rows] for k in rows[0]}
 
 
+# ---------------------------------------------------------------- chain ends
+def first_end(hist, rule_g, min_events, bounds):
+    """The event at which a chain ends by the rule, from its full history: the first segment
+    boundary b >= min_events whose state (history row b) has gammadot t >= rule_g."""
+    t = {int(e): float(g) for e, g in zip(hist["events_done"], hist["gammadot_t"])}
+    return next((b for b in bounds if b >= min_events and t[b] >= rule_g), bounds[-1])
+
+
+def t_chain_end(c):
+    """tiny_chain_end.yaml: each chain ends at the first segment boundary at or after
+    end_min_events where its gammadot t has reached end_gammadot_t. Against the same run
+    without the rule (made here): the chains end where the rule, applied to the full chains'
+    histories, says; every snapshot up to the end is the full chain's; the segments after it
+    are byte copies of the end with records naming it; the history, the summary's events and
+    the fit count each snapshot once. Raising the rule removes the copies and each chain
+    continues to the full chain's state at its new end."""
+    cfg = load_cfg("tiny_chain_end.yaml")
+    g, e_min = float(cfg["end_gammadot_t"]), int(cfg["end_min_events"])
+    full = dict(cfg)
+    full.pop("_path"), full.pop("end_gammadot_t"), full.pop("end_min_events")
+    df, d = c.fresh("chain_end_full"), c.fresh("chain_end")
+    full_path = os.path.join(df, "full.yaml")
+    with open(full_path, "w") as f:
+        yaml.safe_dump(full, f)
+    c.smk(df, full_path)
+    c.smk(d, cfg["_path"])
+    run_f, run = os.path.join(df, "results", cfg["run"]), os.path.join(d, "results", cfg["run"])
+    bounds, _ = expected_bounds(cfg, "A")
+    hist_f = {k: D_read_history(os.path.join(run_f, "A", f"r{k}", "history.csv")) for k in range(cfg["realizations"])}
+    ends = {k: first_end(hist_f[k], g, e_min, bounds) for k in hist_f}
+    check(len(set(ends.values())) > 1 and all(e < cfg["events"] for e in ends.values()),
+          f"the test config should end its chains early at different events: {ends}")
+
+    def snap(r, k, n):
+        return os.path.join(r, "A", f"r{k}", "snapshots", f"e{n:07d}.h5")
+
+    for k, end in ends.items():
+        for b in bounds:
+            if b <= end:
+                check(same_data(snapshot_data(snap(run, k, b)), snapshot_data(snap(run_f, k, b))),
+                      f"r{k}: the snapshot at event {b} (before the chain's end at {end}) differs from the full chain's")
+                continue
+            check(sha256_file(snap(run, k, b)) == sha256_file(snap(run, k, end)),
+                  f"r{k}: e{b:07d}.h5 is not a copy of the snapshot at the chain's end {end}")
+            rec = json.load(open(os.path.join(run, "A", f"r{k}", "progress", f"e{b:07d}.json")))
+            ended = rec.get("chain_ended") or {}
+            check(ended.get("at_event") == end and ended.get("end_gammadot_t") == g and rec["outcomes"] == {}
+                  and rec["event_costs"] == [], f"r{k}: the record of segment -> {b} does not name the end {end}: {ended}")
+        hist = D_read_history(os.path.join(run, "A", f"r{k}", "history.csv"))
+        check(len(hist["events_done"]) == end + 1, f"r{k}: history has {len(hist['events_done'])} rows, not {end + 1}")
+    s = json.load(open(os.path.join(run, "summary.json")))["variants"]["A"]
+    check(s["events_simulated"] == [ends[k] for k in sorted(ends)], f"summary events {s['events_simulated']}, ends {ends}")
+    # the fit: the aggregates with P >= min_size of each chain's own snapshots at the fitting events
+    every, mins = cfg["analysis"]["fractal_every"], cfg["analysis"]["fractal_min_size"]
+    rows = 0
+    for k, end in ends.items():
+        for n in range(every, end + 1, every):
+            with open(os.path.join(run, "A", f"r{k}", "morphology", f"e{n:07d}.csv")) as f:
+                rows += sum(1 for r in csv.DictReader(f) if int(r["P"]) >= mins)
+    fit = json.load(open(os.path.join(run, "A", "fractal_fit.json")))
+    check(fit["n_aggregates"] == rows == s["fractal"]["n"]["rows"],
+          f"the fit has {fit['n_aggregates']} aggregates, the summary {s['fractal']['n']['rows']}, the own snapshots {rows}")
+    p = c.smk(d, cfg["_path"], ["-n"])
+    check("Nothing to be done" in p.stdout + p.stderr, "a dry run after the run still plans jobs")
+    out = subprocess.run([PY, os.path.join(c.src, "workflow", "scripts", "progress.py"), run],
+                         capture_output=True, text=True).stdout
+    check(all(f"ended at event {e}" in out for e in ends.values()), f"progress.py does not show the ends:\n{out}")
+    # A later end: the copies go, each chain continues from where it ended.
+    g2 = max(float(hist_f[k]["gammadot_t"][ends[k]]) for k in ends) + 1.0
+    ends2 = {k: first_end(hist_f[k], g2, e_min, bounds) for k in hist_f}
+    check(all(ends2[k] > ends[k] for k in ends), f"the raised rule does not move every end: {ends} -> {ends2}")
+    c.smk(d, cfg["_path"], config=[f"end_gammadot_t={g2!r}"])
+    for k, end in ends2.items():
+        check(same_data(snapshot_data(snap(run, k, end)), snapshot_data(snap(run_f, k, end))),
+              f"r{k}: after raising the rule, the snapshot at its new end {end} differs from the full chain's")
+        rec = json.load(open(os.path.join(run, "A", f"r{k}", "progress", f"e{end:07d}.json")))
+        check("chain_ended" not in rec, f"r{k}: the segment -> {end} was passed through, not run")
+    s = json.load(open(os.path.join(run, "summary.json")))["variants"]["A"]
+    check(s["events_simulated"] == [ends2[k] for k in sorted(ends2)], f"summary events {s['events_simulated']} after raising")
+    print(f"  chains ended at {ends} (end_gammadot_t {g:g}), as the full chains' histories say; copies after the "
+          f"end; raised to {g2:.6g}: continued to {ends2}, equal to the full chains")
+
+
 # ---------------------------------------------------------------- SLURM
 def free_port_pair():
     """Two consecutive free TCP ports (slurmctld, slurmd) on localhost."""
@@ -1188,7 +1274,8 @@ def t_slurm(c):
 
 
 TESTS = {"dryrun": t_dryrun, "lint": t_lint, "schema": t_schema, "e2e": t_e2e, "e2e-dem": t_e2e_dem,
-         "resume": t_resume, "slurm": t_slurm, "variants": t_variants, "clone": t_clone}
+         "resume": t_resume, "slurm": t_slurm, "variants": t_variants, "clone": t_clone,
+         "chain-end": t_chain_end}
 
 
 def main():

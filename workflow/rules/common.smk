@@ -126,11 +126,15 @@ RUN_DIR = os.path.join(config["results_dir"], RUN)
 # reaches its time range long before B); the others run the run's `events`.
 if config.get("variants"):
     VARIANTS = {
-        n: {"population": v["population"], "model": v.get("model", {}), "events": int(v.get("events", config["events"]))}
+        n: {"population": v["population"], "model": v.get("model", {}), "events": int(v.get("events", config["events"])),
+            "end_gammadot_t": v.get("end_gammadot_t", config["end_gammadot_t"]),
+            "end_min_events": int(v.get("end_min_events", config["end_min_events"]))}
         for n, v in config["variants"].items()
     }
 else:
-    VARIANTS = {p: {"population": p, "model": {}, "events": int(config["events"])} for p in config["populations"]}
+    VARIANTS = {p: {"population": p, "model": {}, "events": int(config["events"]),
+                    "end_gammadot_t": config["end_gammadot_t"], "end_min_events": int(config["end_min_events"])}
+                for p in config["populations"]}
 POPS = list(VARIANTS)
 NREAL = int(config["realizations"])
 REALS = list(range(NREAL))
@@ -168,12 +172,30 @@ def _one_or_each(values, sep):
 os.environ["SHEARAGG_TOTAL_EVENTS"] = _one_or_each(EVENTS_OF, ",")
 
 
+# Chain ends (docs/workflow.md "Chain ends"): a chain ends at the first segment boundary at or
+# after end_min_events where its gammadot t has reached end_gammadot_t. Which segments that
+# leaves to run is known only as the chain goes, so every planned segment stays a job and
+# run_segment.py copies the chain's last snapshot for those after its end. The rule reaches
+# the jobs through the environment ("G@E" or "none" per variant): the segments before a
+# chain's end do not depend on it. Passed-through segments of an earlier rule are removed
+# before the job graph is built (_restore_committed_chains), so they are made again.
+def _chain_end_rule(v):
+    g = VARIANTS[v]["end_gammadot_t"]
+    return None if g is None else (float(g), VARIANTS[v]["end_min_events"])
+
+
+os.environ["SHEARAGG_CHAIN_END"] = _one_or_each(
+    {v: ("none" if _chain_end_rule(v) is None else f"{_chain_end_rule(v)[0]!r}@{_chain_end_rule(v)[1]}") for v in POPS}, ","
+)
+
+
 envvars:
     "PATH",
     "SHEARAGG_PYTHON",
     "SHEARAGG_SCRIPTS",
     "SHEARAGG_KEEP_ENCOUNTERS",
     "SHEARAGG_TOTAL_EVENTS",
+    "SHEARAGG_CHAIN_END",
 
 
 if BIN_DIR and not os.path.isdir(BIN_DIR):
@@ -420,6 +442,36 @@ def _first_difference(a, b, prefix=""):
     return (prefix[:-1] or "(top level)", a, b)
 
 
+def _remove_stale_chain_ends(v, rd):
+    """Remove the passed-through segments (run_segment.py: copies of the snapshot where the
+    chain ended) that the present end condition would not pass through, because it was
+    changed or removed; the chain then goes on from where it ended (copies hold no
+    computation)."""
+    import glob as _glob
+
+    end_rule = _chain_end_rule(v)
+    for rec_path in sorted(_glob.glob(os.path.join(_glob.escape(rd), "progress", "e*.json"))):
+        try:
+            with open(rec_path, encoding="utf-8") as f:
+                ended = json.load(f).get("chain_ended")
+        except (OSError, ValueError, AttributeError):
+            continue
+        if not isinstance(ended, dict):
+            continue
+        still = end_rule is not None and ended.get("at_event", -1) >= end_rule[1]
+        if still and ended.get("gammadot_t", -1) >= end_rule[0]:
+            continue
+        snap = os.path.join(rd, "snapshots", os.path.basename(rec_path)[:-5] + ".h5")
+        for path in (rec_path, snap):
+            if os.path.exists(path):
+                os.remove(path)
+        logger.info(
+            f"shearagg: {rec_path}: removed this passed-through segment and its snapshot (the chain ended at event "
+            f"{ended.get('at_event')} by end_gammadot_t {ended.get('end_gammadot_t')}, which the configuration no "
+            "longer gives); the chain continues from there"
+        )
+
+
 def _restore_committed_chains():
     import sys as _sys
 
@@ -447,6 +499,7 @@ def _restore_committed_chains():
                     f"restore the configuration, or delete {rd}/ to start that realization again"
                 )
             continue  # Snakemake's params trigger reruns run_config, then the whole chain
+        _remove_stale_chain_ends(p, rd)
         changed = Chain(rd, bounds).repair_mtimes()
         if changed:
             logger.info(

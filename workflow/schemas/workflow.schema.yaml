@@ -58,6 +58,16 @@ properties:
             Encounter events of this variant's realizations (default: the run's `events`);
             for variants that reach the time range of the study after different numbers of
             events. Its segment boundaries, samples and fits follow from it.
+        end_gammadot_t:
+          type: [number, "null"]
+          exclusiveMinimum: 0
+          description: >
+            This variant's `end_gammadot_t` (default: the run's; null here = no such end
+            for this variant).
+        end_min_events:
+          type: integer
+          minimum: 0
+          description: This variant's `end_min_events` (default the run's).
         model:
           type: object
           description: >
@@ -89,6 +99,23 @@ properties:
     minimum: 1
     maximum: 10000000
     description: Encounter events simulated per realization (a variant may set its own).
+  end_gammadot_t:
+    type: [number, "null"]
+    exclusiveMinimum: 0
+    default: null
+    description: >
+      Ends each chain once its gammadot t has reached this value: at the first segment
+      boundary at or after `end_min_events` where it has (checked on the snapshot the
+      segment starts from), `events` being the most it runs. The segments after that end
+      copy the chain's last snapshot and record where and why it ended (docs/workflow.md
+      "Chain ends"). null = every chain runs its `events`.
+  end_min_events:
+    type: integer
+    minimum: 0
+    default: 0
+    description: >
+      With `end_gammadot_t`: no chain ends before this many events (e.g. the event of the
+      aspect-ratio sample, analysis.ar_event).
   segment_events:
     type: integer
     minimum: 1

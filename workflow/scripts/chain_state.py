@@ -133,6 +133,19 @@ class Chain:
             return f"{snap} is not the snapshot it wrote"
         return None
 
+    def ended(self):
+        """The chain_ended entry of the first passed-through segment (run_segment.py: the
+        chain reached its end rule), None if the chain has not ended early."""
+        for _, _, _, _, rec in self.links:
+            try:
+                with open(rec, encoding="utf-8") as f:
+                    ended = json.load(f).get("chain_ended")
+            except (OSError, ValueError, AttributeError):
+                continue
+            if isinstance(ended, dict):
+                return ended
+        return None
+
     def checkpoint(self):
         """(end, files, last event) of the segment stopped half-way after the verified chain:
         its work/e<end>/ folder continues the chain's last verified snapshot with its config
@@ -217,7 +230,8 @@ def stage(run_dir, files):
     """git add the chains' files (those still there: a running segment may have replaced its
     last snapshot since they were listed), then git rm --cached what git tracks under a
     chain's work/ that is not among them (an older checkpoint, or the folder of a segment
-    finished since). Returns (added, unstaged)."""
+    finished since) or under its snapshots/ and progress/ that no longer exists (the
+    passed-through segments removed for a changed end rule). Returns (added, unstaged)."""
     present = [f for f in files if os.path.isfile(f)]
     for f in sorted(set(files) - set(present)):
         print(f"chain_state: {f}: gone since it was listed (a segment still running?), not staged", file=sys.stderr)
@@ -229,6 +243,11 @@ def stage(run_dir, files):
     for rd in chains(run_dir):
         tracked = _git("ls-files", "-z", "--full-name", "--", os.path.join(rd, "work")).split("\0")
         stale += [os.path.join(top, f) for f in tracked if f and os.path.realpath(os.path.join(top, f)) not in keep]
+        # segment files that are gone: the passed-through segments the workflow removed when
+        # the end rule changed (docs/workflow.md "Chain ends")
+        for sub in ("snapshots", "progress"):
+            tracked = _git("ls-files", "-z", "--full-name", "--", os.path.join(rd, sub)).split("\0")
+            stale += [os.path.join(top, f) for f in tracked if f and not os.path.exists(os.path.join(top, f))]
     for i in range(0, len(stale), 200):
         _git("rm", "--cached", "-q", "--", *stale[i:i + 200])
     return present, stale
@@ -245,7 +264,11 @@ def main(argv):
         if argv[1] in ("files", "stage"):
             listed += c.files() + (cp[1] if cp else [])
         else:
+            ended = c.ended()
             print(f"{rd}: finished up to event {c.finished_event} ({len(c.links)} segments verified)"
+                  + (f"; the chain ended at event {ended['at_event']} (gammadot t {ended['gammadot_t']:.6g} >= "
+                     f"end_gammadot_t {ended['end_gammadot_t']:g}), the segments after it copy its snapshot"
+                     if ended else "")
                   + (f"; segment {c.finished_event} -> {cp[0]} has a checkpoint in work/ at event {cp[2]} "
                      f"(events {c.finished_event}-{cp[2] - 1} done)"
                      if cp else ""))

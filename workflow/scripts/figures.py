@@ -280,7 +280,7 @@ def fig7(a):
 
 # ---------------------------------------------------------------- figure 8
 def fig8(a):
-    morph = D.load_morph(a.morph)
+    morph = D.load_morph(a.morph, own_events_only=True)  # the fitted snapshots, as fit_fractal.py
     fits = {}
     for p in a.fits:
         pop = os.path.basename(os.path.dirname(p))

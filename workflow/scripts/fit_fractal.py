@@ -11,7 +11,8 @@ import csv
 import subprocess
 import sys
 
-from wfutil import fail, write_json
+from wfdata import without_copies
+from wfutil import WorkflowScriptError, fail, write_json
 
 PROG = "fit_fractal"
 MIN_POINTS = 3  # fit-fractal's own minimum
@@ -26,6 +27,13 @@ def main():
     ap.add_argument("--bootstrap", type=int, required=True)
     ap.add_argument("tables", nargs="+")
     a = ap.parse_args()
+    try:
+        # the tables of a chain's passed-through segments are copies of its last snapshot's
+        a.tables, copies = without_copies(a.tables, own_events_only=True)
+    except WorkflowScriptError as e:
+        fail(PROG, str(e), 3)
+    for t in copies:
+        print(f"{PROG}: {t}: a copy of an earlier snapshot of its chain (the chain ended early): not fitted")
     n = 0
     for t in a.tables:
         try:

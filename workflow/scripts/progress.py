@@ -106,12 +106,18 @@ def main(argv):
     print(f"{'variant':{w}} {'real':4} {'events':>13} {'gammadot*t':>11} {'t (s)':>9} {'largest P':>9} "
           f"{'N_a':>5} {'<P>':>6} {'segments':>8} {'wall (s)':>9}")
     for pop, real, last, nseg, wall, running in rows:
+        ended = next((r["chain_ended"] for r in recs_by_chain[(pop, real)] if isinstance(r.get("chain_ended"), dict)),
+                     None)
         if last:
-            print(f"{pop:{w}} {real:4} {last['end']:>6}/{last['total_events']:<6} {last['gammadot_t']:>11.5g} "
+            done = ended["at_event"] if ended else last["end"]
+            print(f"{pop:{w}} {real:4} {done:>6}/{last['total_events']:<6} {last['gammadot_t']:>11.5g} "
                   f"{last['time_s']:>9.4g} {last['largest_P']:>9} {last['n_aggregates']:>5} {last['mean_P']:>6.3g} "
                   f"{nseg:>8} {wall:>9.1f}")
         else:
             print(f"{pop:{w}} {real:4} {'0':>6}/{'?':<6} (no segment finished yet)")
+        if ended:
+            print(f"         ended at event {ended['at_event']}: gammadot t {ended['gammadot_t']:.6g} >= "
+                  f"end_gammadot_t {ended['end_gammadot_t']:g} (docs/workflow.md \"Chain ends\")")
         if running:
             print(f"         running: {running}")
     if costs:

@@ -16,6 +16,11 @@ of its event ranges.
 The random stream of event n depends only on (seed, n), so a resumed segment gives
 exactly the uninterrupted result.
 
+A chain ends (docs/workflow.md "Chain ends") when the snapshot a segment starts from is at
+or after event --end-min-events and its gammadot t has reached --end-gammadot-t: the segment
+then runs no event, copies that snapshot onto --out and writes a record whose
+"chain_ended" says where and why (so does every later segment, from the copy).
+
 On success the last snapshot is moved onto --out and a progress record (JSON) is
 written; the per-event files are moved to --keep-dir (if given) or deleted. On
 failure everything in work/ is kept for debugging.
@@ -30,6 +35,7 @@ last finished event).
 import argparse
 import glob
 import json
+import math
 import os
 import re
 import resource
@@ -338,8 +344,62 @@ class Segment:
         return out
 
     # -- main loop ------------------------------------------------------------
+    def ended_chain(self):
+        """(event, gammadot t, snapshot) where the chain ended by the end rule, if the segment's
+        start snapshot is that end or a copy of it; None if the segment has events to run."""
+        a = self.a
+        if a.end_gammadot_t is None:
+            return None
+        s = read_snapshot(a.snapshot)
+        n = int(s["attrs"]["next_event"])
+        gt = float(s["attrs"]["time"]) * float(s["attrs"]["shear_rate"])
+        if n <= a.start and n >= a.end_min_events and gt >= a.end_gammadot_t:
+            return n, gt, s
+        return None
+
+    def pass_through(self, ended):
+        """The segment of a chain that has ended: the start snapshot copied onto --out, and a
+        record of the same format whose chain_ended names the event and the rule."""
+        a = self.a
+        n, gt, s = ended
+        started = now_iso()
+        if os.path.isdir(a.work):
+            self.say(f"discarding {a.work}: the chain ended at event {n} (gammadot t {gt:.6g} >= {a.end_gammadot_t:g}, "
+                     f"events >= {a.end_min_events})", console=True)
+            shutil.rmtree(a.work)
+        sizes = s["sizes"]
+        digest = sha256(a.snapshot)
+        record = {
+            "format": RECORD_FORMAT, "format_version": RECORD_VERSION,
+            "run": a.label, "start": a.start, "end": a.end, "total_events": a.total,
+            "chain_ended": {"at_event": n, "gammadot_t": gt, "end_gammadot_t": a.end_gammadot_t,
+                            "end_min_events": a.end_min_events},
+            "resumed_from_event": None, "events_this_attempt": 0,
+            "time_s": s["attrs"]["time"], "gammadot_t": gt,
+            "n_aggregates": int(len(sizes)), "largest_P": int(sizes.max()),
+            "mean_P": float(sizes.mean()), "n_particles": int(sizes.sum()), "n_doublings": int(s["attrs"]["n_doublings"]),
+            "outcomes": {}, "wall_s": 0.0, "dem_wall_s": 0.0, "attempts": [],
+            "wall_s_this_attempt": 0.0, "dem_wall_s_this_attempt": 0.0,
+            "started": started, "started_this_attempt": started, "finished": now_iso(),
+            "seed": int(s["attrs"]["seed"]), "population": s["attrs"]["population"],
+            "inputs": {"config_sha256": sha256(a.config), "start_snapshot_sha256": digest},
+            "snapshot_sha256": digest, "tools": {}, "tools_same_for_all_events": True,
+            "event_costs": [], "event_costs_columns": ["event", "size_i", "size_j", "outcome", "dem_wall_s",
+                                                      "dem_cpu_s", "wall_s"],
+            "encounters_resumed": [],
+        }
+        with atomic_path(a.out) as tmp:
+            shutil.copyfile(a.snapshot, tmp)
+        write_json(a.progress, record)
+        self.say(f"the chain ended at event {n}: gammadot t {gt:.6g} >= end_gammadot_t {a.end_gammadot_t:g} (and "
+                 f"events >= {a.end_min_events}); segment {a.start} -> {a.end} copies its snapshot, no event run",
+                 console=True)
+
     def main(self):
         a = self.a
+        ended = self.ended_chain()
+        if ended:
+            return self.pass_through(ended)
         t0 = time.monotonic()
         started = now_iso()
         n, cur = self.start_state()
@@ -538,6 +598,10 @@ def main():
                          "default 600)")
     ap.add_argument("--total", type=int, default=None, help="events of the whole run (progress only; "
                     "default SHEARAGG_TOTAL_EVENTS)")
+    ap.add_argument("--end-gammadot-t", type=float, default=None,
+                    help="the chain ends once its gammadot t has reached this (default: SHEARAGG_CHAIN_END; none)")
+    ap.add_argument("--end-min-events", type=int, default=None,
+                    help="no chain end before this event (default: SHEARAGG_CHAIN_END, else 0)")
     ap.add_argument("--label", default=None, help="run label for messages (default '<run> <pop> r<k>' from the path)")
     a = ap.parse_args()
     rd = os.path.dirname(os.path.dirname(os.path.abspath(a.out)))
@@ -552,6 +616,24 @@ def main():
             per = dict(w.rsplit("=", 1) for w in total.split(","))
             total = per.get(os.path.basename(os.path.dirname(rd)), str(a.end))
         a.total = int(total)
+    if a.end_gammadot_t is None:  # "none", "G@E", or "variant=G@E,..." (common.smk)
+        rule = os.environ.get("SHEARAGG_CHAIN_END", "none")
+        if "=" in rule:
+            rule = dict(w.rsplit("=", 1) for w in rule.split(",")).get(os.path.basename(os.path.dirname(rd)), "none")
+        if rule != "none":
+            g, _, e = rule.partition("@")
+            try:
+                a.end_gammadot_t = float(g)
+                if a.end_min_events is None:
+                    a.end_min_events = int(e or 0)
+            except ValueError:
+                print(f"{PROG}: SHEARAGG_CHAIN_END: '{rule}' is not G@E", file=sys.stderr)
+                return 2
+    if a.end_min_events is None:
+        a.end_min_events = 0
+    if a.end_gammadot_t is not None and not (math.isfinite(a.end_gammadot_t) and a.end_gammadot_t > 0):
+        print(f"{PROG}: --end-gammadot-t {a.end_gammadot_t} must be a positive number", file=sys.stderr)
+        return 2
     if a.label is None:
         parts = rd.split(os.sep)
         a.label = " ".join(parts[-3:]) if len(parts) >= 3 else rd

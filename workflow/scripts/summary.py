@@ -117,7 +117,7 @@ def main():
     hists = D.load_histories(a.histories)
     fin = D.load_morph(a.final_morph)
     arm = D.load_morph(a.ar_morph)
-    frm = D.load_morph(a.fractal_morph)
+    frm = D.load_morph(a.fractal_morph, own_events_only=True)  # as fit_fractal.py: no copies
     snaps = {D.run_of(p): read_snapshot(p) for p in a.snapshots}
     fits = {os.path.basename(os.path.dirname(p)): read_json(p) for p in a.fits}
     prog = {}

@@ -89,10 +89,46 @@ def load_histories(paths):
     return out
 
 
-def load_morph(paths):
-    """{pop: {k: {event: columns}}} of the per-aggregate morphology CSVs."""
+def table_event(path):
+    """The `event` column of a morphology table: the event of the snapshot it was made from."""
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            row = next(csv.DictReader(f), None)
+    except OSError as e:
+        raise WorkflowScriptError(f"{path}: cannot read: {e}") from None
+    if row is None or "event" not in row:
+        raise WorkflowScriptError(f"{path}: no rows, or no column 'event'")
+    try:
+        return int(float(row["event"]))
+    except ValueError:
+        raise WorkflowScriptError(f"{path}: column 'event' is '{row['event']}', not an event count") from None
+
+
+def without_copies(paths, own_events_only=False):
+    """(kept, dropped) of morphology tables. A chain that ended early (docs/workflow.md
+    "Chain ends") has, at the planned events after its end, copies of its last snapshot,
+    whose tables say that earlier event in their `event` column. Of the tables of one chain
+    made from the same snapshot only one is kept: the one named after its own event if
+    given, else the first copy (its final state: statistics of the final snapshots). With
+    own_events_only, copies are never kept (the mass-size fit, which samples fixed events)."""
+    seen, kept, dropped = set(), [], []
+    info = [(p, run_of(p), event_of(p), table_event(p)) for p in paths]
+    own = {(run, ce) for _, run, fe, ce in info if fe == ce}
+    for p, run, fe, ce in info:
+        copy = fe != ce
+        if (copy and (own_events_only or (run, ce) in own)) or (run, ce) in seen:
+            dropped.append(p)
+            continue
+        seen.add((run, ce))
+        kept.append(p)
+    return kept, dropped
+
+
+def load_morph(paths, own_events_only=False):
+    """{pop: {k: {event: columns}}} of the per-aggregate morphology CSVs, keyed by the events
+    their names give; copies of one snapshot counted once (without_copies)."""
     out = {}
-    for p in paths:
+    for p in without_copies(paths, own_events_only)[0]:
         pop, k = run_of(p)
         out.setdefault(pop, {}).setdefault(k, {})[event_of(p)] = read_csv(p)
     return out
@@ -109,9 +145,31 @@ def sd(values, axis=0):
 def ensemble_curve(hists, column, every, scale=1.0):
     """Mean and sd over realizations, aligned by event index, every `every` events.
 
-    Returns events_done, mean gammadot*t, sd gammadot*t, mean column, sd column."""
+    Returns events_done, mean gammadot*t, sd gammadot*t, mean column, sd column.
+
+    Realizations that ended at different events (a chain end by gammadot t, docs/workflow.md
+    "Chain ends") are aligned by gammadot t instead, up to the earliest of their final times:
+    on a grid of as many points as the longest shows, each realization's state at the last
+    event at or before each time; events_done is then that of the longest realization at the
+    grid's times (for labels only) and the sd of gammadot t is zero."""
     ks = sorted(hists)
-    n_common = min(len(hists[k]["events_done"]) for k in ks)
+    lengths = {len(hists[k]["events_done"]) for k in ks}
+    if len(lengths) > 1:
+        t_end = min(float(hists[k]["gammadot_t"][-1]) for k in ks)
+        n_max = max(lengths)
+        grid = np.linspace(0.0, t_end, max(2, (n_max - 1) // max(1, every) + 1))
+        ys = []
+        for k in ks:
+            t_k = np.asarray(hists[k]["gammadot_t"], dtype=float)
+            idx = np.clip(np.searchsorted(t_k, grid, side="right") - 1, 0, len(t_k) - 1)
+            ys.append(np.asarray(hists[k][column], dtype=float)[idx] * scale)
+        longest = max(ks, key=lambda k: len(hists[k]["events_done"]))
+        t_l = np.asarray(hists[longest]["gammadot_t"], dtype=float)
+        ev = np.asarray(hists[longest]["events_done"]).astype(int)[
+            np.clip(np.searchsorted(t_l, grid, side="right") - 1, 0, len(t_l) - 1)]
+        y = np.array(ys)
+        return ev, grid, np.zeros_like(grid), y.mean(axis=0), sd(y)
+    n_common = min(lengths)
     events = hists[ks[0]]["events_done"][:n_common].astype(int)
     for k in ks:
         if not np.array_equal(hists[k]["events_done"][:n_common].astype(int), events):
