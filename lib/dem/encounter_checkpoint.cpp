@@ -156,9 +156,8 @@ std::optional<EncounterCheckpoint> read_checkpoint(const std::string& path, cons
   if (integer(d, "format_version", path) != kCheckpointVersion)
     bad(path, "format_version", "version " + d["format_version"].dump() + ", this build reads " +
                                     std::to_string(kCheckpointVersion));
-  only(d, {"format", "format_version", "identity", "units", "t", "h", "last_yield_t", "x", "bonds", "report"}, path,
-       "");
-  only(at(d, "units", path, ""), {"length", "time", "a_m", "gammadot_per_s"}, path, "units.");
+  // The identity first: another encounter's file (also another build's, whose fields may
+  // differ) is a mismatch, which the workflow answers by starting afresh, not bad input.
   const auto& id = at(d, "identity", path, "");
   if (!id.is_object()) bad(path, "identity", "not an object");
   const auto mismatch = [&](const std::string& key, const std::string& have, const std::string& want) {
@@ -169,6 +168,9 @@ std::optional<EncounterCheckpoint> read_checkpoint(const std::string& path, cons
     if (!id.contains(key) || id.at(key) != want) mismatch(key, id.contains(key) ? id.at(key).dump() : "missing", want.dump());
   for (auto it = id.begin(); it != id.end(); ++it)  // a key this build does not write: another build's encounter
     if (!identity.contains(it.key())) mismatch(it.key(), it.value().dump(), "not defined");
+  only(d, {"format", "format_version", "identity", "units", "t", "h", "last_yield_t", "x", "bonds", "report"}, path,
+       "");
+  only(at(d, "units", path, ""), {"length", "time", "a_m", "gammadot_per_s"}, path, "units.");
   EncounterCheckpoint c;
   c.t = num(d, "t", path);
   c.h = num(d, "h", path);

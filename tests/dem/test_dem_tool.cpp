@@ -137,7 +137,7 @@ TEST(DemTool, CheckpointOptions) {
   r = run_tool("dem-encounter", "--quiet --config run.json --snapshot s0.h5 --event e0.json --out c.h5 --checkpoint ck.json",
                t.d);
   EXPECT_EQ(r.code, 3) << r.err;
-  EXPECT_NE(r.err.find("ck.json: not a JSON checkpoint"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("ck.json: not valid JSON"), std::string::npos) << r.err;
   r = run_tool("dem-encounter", "--config run.json --snapshot s0.h5 --single --aggregate-id 0 --duration 1 --out d.h5 "
                "--checkpoint ck2.json", t.d);
   EXPECT_EQ(r.code, 2) << r.err;
