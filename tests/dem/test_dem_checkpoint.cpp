@@ -57,6 +57,27 @@ std::string scratch(const std::string& name) {
   return d.string();
 }
 
+// A population-B configuration, an event and a two-particle bonded state to write as a
+// checkpoint file in a scratch folder (the refusal tests below).
+struct CheckpointCase {
+  RunConfig cfg = dem_config("B");
+  dem::DemSettings s = dem::DemSettings::from_config(cfg);
+  std::string dir, path;
+  Event ev;
+  dem::EncounterCheckpoint ck;
+  CheckpointCase(const std::string& name, int event_index) : dir(scratch(name)), path(dir + "/ck.json") {
+    ev.event_index = event_index;
+    ev.digest = "d";
+    ck.t = 10;
+    ck.h = 1e-3;
+    ck.x = {Vec3(0, 0, 0), Vec3(2, 0, 0)};
+    ck.bonds = {dem::new_bond(ck.x, 0, 1, true)};
+  }
+  nlohmann::json identity(const Event& e) const { return dem::checkpoint_identity(e, cfg, s, 100.0); }
+  nlohmann::json identity() const { return identity(ev); }
+  void write() const { dem::write_checkpoint(path, ck, identity(), cfg.units()); }
+};
+
 }  // namespace
 
 TEST(DemCheckpoint, AnEncounterResumedFromACheckpointFileEndsBitForBitAsTheUninterruptedOne) {
@@ -146,21 +167,15 @@ TEST(DemCheckpoint, PopulationAEncountersRunInOneLeg) {
 }
 
 TEST(DemCheckpoint, ACheckpointOfAnotherEncounterOrAMalformedOneIsRefused) {
-  const RunConfig cfg = dem_config("B");
-  const dem::DemSettings s = dem::DemSettings::from_config(cfg);
-  const std::string dir = scratch("checkpoint-bad");
-  const std::string path = dir + "/ck.json";
-  Event ev;
-  ev.event_index = 7;
-  ev.digest = "d";
-  EXPECT_FALSE(dem::read_checkpoint(path, dem::checkpoint_identity(ev, cfg, s, 100.0), true).has_value())
-      << "no file: nothing to continue from";
-  dem::EncounterCheckpoint ck;
-  ck.t = 10;
-  ck.h = 1e-3;
-  ck.x = {Vec3(0, 0, 0), Vec3(2, 0, 0)};
-  ck.bonds = {dem::new_bond(ck.x, 0, 1, true)};
-  dem::write_checkpoint(path, ck, dem::checkpoint_identity(ev, cfg, s, 100.0), cfg.units());
+  CheckpointCase k("checkpoint-bad", 7);
+  const RunConfig& cfg = k.cfg;
+  const dem::DemSettings& s = k.s;
+  const std::string& dir = k.dir;
+  const std::string& path = k.path;
+  const Event& ev = k.ev;
+  dem::EncounterCheckpoint& ck = k.ck;
+  EXPECT_FALSE(dem::read_checkpoint(path, k.identity(), true).has_value()) << "no file: nothing to continue from";
+  k.write();
   Event other = ev;
   other.event_index = 8;
   try {
@@ -210,20 +225,10 @@ TEST(DemCheckpoint, ACheckpointOfAnotherEncounterOrAMalformedOneIsRefused) {
 // key in the identity that this build does not define is another build's encounter (a
 // mismatch, which the workflow answers by starting the encounter afresh).
 TEST(DemCheckpoint, UnknownFieldsAndDuplicateKeysAreRefused) {
-  const RunConfig cfg = dem_config("B");
-  const dem::DemSettings s = dem::DemSettings::from_config(cfg);
-  const std::string dir = scratch("checkpoint-strict");
-  const std::string path = dir + "/ck.json";
-  Event ev;
-  ev.event_index = 3;
-  ev.digest = "d";
-  const auto identity = dem::checkpoint_identity(ev, cfg, s, 100.0);
-  dem::EncounterCheckpoint ck;
-  ck.t = 10;
-  ck.h = 1e-3;
-  ck.x = {Vec3(0, 0, 0), Vec3(2, 0, 0)};
-  ck.bonds = {dem::new_bond(ck.x, 0, 1, true)};
-  dem::write_checkpoint(path, ck, identity, cfg.units());
+  const CheckpointCase k("checkpoint-strict", 3);
+  const std::string& path = k.path;
+  const auto identity = k.identity();
+  k.write();
   std::string text;
   {
     std::ifstream in(path);
@@ -255,5 +260,5 @@ TEST(DemCheckpoint, UnknownFieldsAndDuplicateKeysAreRefused) {
       EXPECT_NE(std::string(err.what()).find(path), std::string::npos) << err.what();
     }
   }
-  fs::remove_all(dir);
+  fs::remove_all(k.dir);
 }
