@@ -58,13 +58,16 @@ def title(ax, a, text):
 
 
 # ---------------------------------------------------------------- figures 1-3
+# realizations that ended at different events (docs/workflow.md "Chain ends"): their points
+# are on a grid of gammadot t, not every plot_every events (wfdata.ensemble_curve)
+ALIGNED = r", aligned by $\dot\gamma t$"
 def size_curves(a, column, ylabel, ttl, scale=1.0, ylog=False):
     hists = D.load_histories(a.histories)
     fig, ax = plt.subplots(figsize=(5.5, 3.8))
     for pop in sorted(hists):
         _, t, _, y, ys = D.ensemble_curve(hists[pop], column, a.plot_every, scale)
         ax.errorbar(t, y, yerr=ys, color=COLORS[pop], marker=MARKERS[pop], ms=3, lw=1, capsize=2,
-                    label=f"{LABELS[pop]} ({len(hists[pop])} real.)")
+                    label=f"{LABELS[pop]} ({len(hists[pop])} real.{ALIGNED if D.aligned_by_time(hists[pop]) else ''})")
     ax.set_xlabel(r"$\dot\gamma t$ (-)")
     ax.set_ylabel(ylabel)
     if ylog:
@@ -87,7 +90,7 @@ def fig2(a):
             _, t, _, y, ys = D.ensemble_curve(hists[pop], col, a.plot_every)
             ax.errorbar(t, y, yerr=ys, color=COLORS[pop], ls=ls, marker=MARKERS[pop], ms=3, lw=1,
                         capsize=2, mfc="white" if name == "dimers" else COLORS[pop],
-                        label=f"{pop}: {name}")
+                        label=f"{pop}: {name}" + (f" ({ALIGNED[2:]})" if D.aligned_by_time(hists[pop]) else ""))
     ax.set_xlabel(r"$\dot\gamma t$ (-)")
     ax.set_ylabel("number fraction of aggregates (-)")
     ax.set_ylim(0, 1.02)

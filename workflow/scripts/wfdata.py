@@ -142,6 +142,12 @@ def sd(values, axis=0):
     return values.std(axis=axis, ddof=1)
 
 
+def aligned_by_time(hists):
+    """Whether ensemble_curve aligns these realizations by gammadot t (they ended at
+    different events) rather than by event."""
+    return len({len(hists[k]["events_done"]) for k in hists}) > 1
+
+
 def ensemble_curve(hists, column, every, scale=1.0):
     """Mean and sd over realizations, aligned by event index, every `every` events.
 
@@ -154,7 +160,7 @@ def ensemble_curve(hists, column, every, scale=1.0):
     grid's times (for labels only) and the sd of gammadot t is zero."""
     ks = sorted(hists)
     lengths = {len(hists[k]["events_done"]) for k in ks}
-    if len(lengths) > 1:
+    if aligned_by_time(hists):
         t_end = min(float(hists[k]["gammadot_t"][-1]) for k in ks)
         n_max = max(lengths)
         grid = np.linspace(0.0, t_end, max(2, (n_max - 1) // max(1, every) + 1))
