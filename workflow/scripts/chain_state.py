@@ -15,7 +15,8 @@ A segment stopped half-way (a session's end) keeps its state in `work/e<end>/`: 
 `segment.json` (which start snapshot and configuration it continues, by sha256), the
 `attempts.json` and `events.json` of its attempts, its last intermediate snapshot
 `e<n>.h5` and, if the encounter of event n was stopped after a leg, dem-encounter's
-checkpoint `ck<n>.json`. That is the chain's checkpoint if its segment starts where the verified chain
+checkpoint `ck<n>.json` (in the segment's first event, n = start, that file alone: the start
+snapshot is the chain's own). That is the chain's checkpoint if its segment starts where the verified chain
 ends; run_segment.py resumes from it on any machine (and checks the snapshot again).
 
 Snakemake 7.21 decides by modification times: a job whose inputs are newer than its outputs
@@ -171,12 +172,14 @@ class Chain:
                 n = re.fullmatch(r"e(\d{7})\.h5", os.path.basename(p))
                 if n and start < int(n.group(1)) <= seg["end"]:
                     snaps.append((int(n.group(1)), p))
-            if not snaps:
+            # the last intermediate snapshot; in the segment's first event only dem-encounter's
+            # checkpoint of that event's encounter (the start snapshot is the chain's own)
+            last, snap = max(snaps) if snaps else (start, None)
+            if snap is None and not os.path.isfile(os.path.join(d, f"ck{start:07d}.json")):
                 continue  # nothing computed yet: nothing worth keeping
-            last, snap = max(snaps)
             # and dem-encounter's checkpoint of the event in progress (event `last`), if any
             files = [marker] + [os.path.join(d, x) for x in ("attempts.json", "events.json", f"ck{last:07d}.json")
-                                if os.path.isfile(os.path.join(d, x))] + [snap]
+                                if os.path.isfile(os.path.join(d, x))] + ([snap] if snap else [])
             return seg["end"], files, last
         return None
 
@@ -270,7 +273,8 @@ def main(argv):
                      f"end_gammadot_t {ended['end_gammadot_t']:g}), the segments after it copy its snapshot"
                      if ended else "")
                   + (f"; segment {c.finished_event} -> {cp[0]} has a checkpoint in work/ at event {cp[2]} "
-                     f"(events {c.finished_event}-{cp[2] - 1} done)"
+                     + (f"(events {c.finished_event}-{cp[2] - 1} done)" if cp[2] > c.finished_event
+                        else "(its first event's encounter checkpointed)")
                      if cp else ""))
         for path, why in c.unverified:
             print(f"chain_state: {path}: not verified: {why}", file=sys.stderr)
