@@ -184,9 +184,12 @@ def _chain_end_rule(v):
     return None if g is None else (float(g), VARIANTS[v]["end_min_events"])
 
 
-os.environ["SHEARAGG_CHAIN_END"] = _one_or_each(
-    {v: ("none" if _chain_end_rule(v) is None else f"{_chain_end_rule(v)[0]!r}@{_chain_end_rule(v)[1]}") for v in POPS}, ","
-)
+def _chain_end_word(v):
+    end = _chain_end_rule(v)
+    return "none" if end is None else f"{end[0]!r}@{end[1]}"
+
+
+os.environ["SHEARAGG_CHAIN_END"] = _one_or_each({v: _chain_end_word(v) for v in POPS}, ",")
 
 
 envvars:
