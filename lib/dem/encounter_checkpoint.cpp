@@ -109,13 +109,72 @@ DemReport report_from(const nlohmann::json& j, const std::string& path) {
   return r;
 }
 
+// Population A's rigid networks: the hand-over loop's state and the report's rigid counts.
+nlohmann::json rigid_json(const RigidNetworkState& g, const DemReport& r) {
+  return {{"window", g.window},
+          {"rigid_since", g.rigid_since},
+          {"bodies", g.bodies},
+          {"report",
+           {{"max_load_over_yield", r.rigid_max_load_ratio},
+            {"body_far_field_inversions", r.rigid_body_builds},
+            {"handovers_to_flexible", r.rigid_handovers},
+            {"reshapes", r.rigid_reshapes},
+            {"flexible_time", r.rigid_flexible_time},
+            {"last_handover_reason", r.rigid_handover_reason}}}};
+}
+
+RigidNetworkState rigid_from(const nlohmann::json& j, size_t n, const std::string& path, DemReport& r) {
+  const std::string w = "rigid.";
+  only(j, {"window", "rigid_since", "bodies", "report"}, path, w);
+  RigidNetworkState g;
+  g.window = num(j, "window", path, w);
+  g.rigid_since = num(j, "rigid_since", path, w);
+  if (!(g.window > 0)) bad(path, w + "window", "not positive");
+  const auto& bs = at(j, "bodies", path, w);
+  if (!bs.is_array()) bad(path, w + "bodies", "not an array");
+  std::vector<bool> seen(n, false);
+  for (size_t b = 0; b < bs.size(); ++b) {
+    const std::string f = w + "bodies[" + std::to_string(b) + "]";
+    if (!bs[b].is_array() || bs[b].empty()) bad(path, f, "not a non-empty array of particle indices");
+    std::vector<int> body;
+    for (const auto& k : bs[b]) {
+      if (!k.is_number_integer() || k.get<std::int64_t>() < 0 || k.get<std::int64_t>() >= static_cast<std::int64_t>(n))
+        bad(path, f, "not particle indices of the checkpoint");
+      const auto i = static_cast<size_t>(k.get<std::int64_t>());
+      if (seen[i]) bad(path, f, "particle " + std::to_string(i) + " is in two bodies");
+      seen[i] = true;
+      body.push_back(static_cast<int>(i));
+    }
+    g.bodies.push_back(std::move(body));
+  }
+  const std::string wr = w + "report.";
+  const auto& rj = at(j, "report", path, w);
+  only(rj,
+       {"max_load_over_yield", "body_far_field_inversions", "handovers_to_flexible", "reshapes", "flexible_time",
+        "last_handover_reason"},
+       path, wr);
+  r.rigid_used = true;
+  r.rigid_max_load_ratio = num(rj, "max_load_over_yield", path, wr);
+  r.rigid_body_builds = static_cast<long>(integer(rj, "body_far_field_inversions", path, wr));
+  r.rigid_handovers = static_cast<int>(integer(rj, "handovers_to_flexible", path, wr));
+  r.rigid_reshapes = static_cast<long>(integer(rj, "reshapes", path, wr));
+  r.rigid_flexible_time = num(rj, "flexible_time", path, wr);
+  const auto& why = at(rj, "last_handover_reason", path, wr);
+  if (!why.is_string()) bad(path, wr + "last_handover_reason", "not a string");
+  r.rigid_handover_reason = why.get<std::string>();
+  return g;
+}
+
 }  // namespace
 
 nlohmann::json checkpoint_identity(const Event& ev, const RunConfig& cfg, const DemSettings& s, double duration) {
-  return {{"event_index", ev.event_index},   {"event_digest", ev.digest},
-          {"snapshot_digest", ev.snapshot_digest}, {"config_digest", cfg.digest},
-          {"integrator", setting_name(s.integrator)}, {"leg_duration", s.leg_duration},
-          {"duration", duration}};
+  nlohmann::json id = {{"event_index", ev.event_index},   {"event_digest", ev.digest},
+                       {"snapshot_digest", ev.snapshot_digest}, {"config_digest", cfg.digest},
+                       {"integrator", setting_name(s.integrator)}, {"leg_duration", s.leg_duration},
+                       {"duration", duration}};
+  // population A's rigid networks run legs of their own length (population B's files unchanged)
+  if (!cfg.springs_enabled()) id["rigid_leg_duration"] = s.rigid_leg_duration;
+  return id;
 }
 
 void write_checkpoint(const std::string& path, const EncounterCheckpoint& c, const nlohmann::json& identity,
@@ -142,6 +201,7 @@ void write_checkpoint(const std::string& path, const EncounterCheckpoint& c, con
                           {"rod_q", vec(b.rod_q)},
                           {"torsion", b.torsion}});
   d["report"] = report_json(c.report);
+  if (c.rigid) d["rigid"] = rigid_json(*c.rigid, c.report);
   write_text_atomically(path, d.dump() + "\n");
 }
 
@@ -168,8 +228,8 @@ std::optional<EncounterCheckpoint> read_checkpoint(const std::string& path, cons
     if (!id.contains(key) || id.at(key) != want) mismatch(key, id.contains(key) ? id.at(key).dump() : "missing", want.dump());
   for (auto it = id.begin(); it != id.end(); ++it)  // a key this build does not write: another build's encounter
     if (!identity.contains(it.key())) mismatch(it.key(), it.value().dump(), "not defined");
-  only(d, {"format", "format_version", "identity", "units", "t", "h", "last_yield_t", "x", "bonds", "report"}, path,
-       "");
+  only(d, {"format", "format_version", "identity", "units", "t", "h", "last_yield_t", "x", "bonds", "report", "rigid"},
+       path, "");
   only(at(d, "units", path, ""), {"length", "time", "a_m", "gammadot_per_s"}, path, "units.");
   EncounterCheckpoint c;
   c.t = num(d, "t", path);
@@ -205,6 +265,10 @@ std::optional<EncounterCheckpoint> read_checkpoint(const std::string& path, cons
     c.bonds.push_back(b);
   }
   c.report = report_from(at(d, "report", path, ""), path);
+  if (d.contains("rigid")) {
+    if (springs) bad(path, "rigid", "rigid networks are population A's (bonds without springs)");
+    c.rigid = rigid_from(d.at("rigid"), c.x.size(), path, c.report);
+  }
   return c;
 }
 

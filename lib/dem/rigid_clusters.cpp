@@ -230,21 +230,27 @@ class RigidEngine {
     set_bodies(sys.x);
   }
 
-  RigidRun run(double duration) {
+  RigidRun run(double duration, const RigidLeg& leg) {
     if (!handover_.empty()) return result();  // population A: the rigid description does not hold at the start
-    double h = 1e-2;
-    frame(sys_.x);
+    double h = leg.h0 > 0 ? leg.h0 : 1e-2;
+    // The end of this run: the encounter's, or the leg's (population A's legs).
+    const double stop = leg.end > 0 ? std::min(leg.end, duration) : duration;
+    double h_unclipped = h;  // the controller's step before the last step was clipped to `stop`
+    bool clipped = false;
+    if (leg.initial_frame) frame(sys_.x);
     try {
       // The rigid description must hold from the start (a resumed or pre-loaded cluster).
       if (!rhs(y_, k1_, true)) overlapping();
       k1_valid_ = true;
       monitor(positions());
-      while (handover_.empty() && t_ < duration * (1 - 1e-14)) {
+      while (handover_.empty() && t_ < stop * (1 - 1e-14)) {
         if (rep_.steps + rep_.rejected >= s_.max_steps)
           fail(ErrorKind::Numerical,
                "rigid clusters: more than dem.max_steps = " + std::to_string(s_.max_steps) + " steps");
         if (h < s_.dt_min) fail(ErrorKind::Numerical, "rigid clusters: time step collapsed to " + std::to_string(h));
-        h = step(std::min(h, duration - t_));
+        clipped = stop - t_ < h;
+        h_unclipped = h;
+        h = step(clipped ? stop - t_ : h);
         if (!handover_.empty()) break;
         if (traj_ && rep_.steps % std::max(1, s_.trajectory_stride) == 0) frame(positions());
       }
@@ -261,6 +267,21 @@ class RigidEngine {
         where = " (last state written to " + s_.failure_dump_path + ")";
       fail(ErrorKind::Numerical, "numerical failure at t = " + std::to_string(t_) + "/gammadot, step " +
                                      std::to_string(rep_.steps) + " (rigid description): " + e.what() + where);
+    }
+    if (handover_.empty() && stop < duration && !(t_ < stop * (1 - 1e-14))) {
+      // A leg's end: the rigid poses as they are (the next leg continues the rigid
+      // description from them), the bonds in the lab frame.
+      const auto x = positions();
+      const contact::ContactSet lab = lab_contacts();
+      if (!(traj_ && rep_.steps % std::max(1, s_.trajectory_stride) == 0)) frame(x);  // not twice
+      sys_.x = x;
+      sys_.bonds.clear();
+      for (const auto& c : lab.pairs()) sys_.bonds.push_back(contact::bond_from_contact(c, c.a, c.b));
+      RigidRun out = result();
+      out.leg_end = true;
+      // the step the controller wanted before the last one was clipped to the leg's end
+      out.h_next = clipped ? h_unclipped : h;
+      return out;
     }
     // The state handed back: the rigid poses plus the quasi-static elastic deformation
     // of the last monitor evaluation (what the flexible bonds would show under the
@@ -1017,9 +1038,9 @@ bool NetworkResume::operator()(double t, const std::vector<Vec3>& x, const conta
 }
 
 RigidRun simulate_rigid(EncounterSystem& sys, double t0, double duration, const RunConfig& cfg, const DemSettings& s,
-                        TrajectoryWriter* traj, const std::vector<std::vector<int>>& hint) {
+                        TrajectoryWriter* traj, const std::vector<std::vector<int>>& hint, const RigidLeg& leg) {
   RigidEngine e(sys, cfg, s, traj, t0, hint);
-  return e.run(duration);
+  return e.run(duration, leg);
 }
 
 }  // namespace shearagg::dem

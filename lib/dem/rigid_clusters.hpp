@@ -60,6 +60,20 @@ struct RigidRun {
   // Population A: the bodies of the last valid rigid description (particle indices),
   // the hint for the next one (NetworkResume, simulate_rigid).
   std::vector<std::vector<int>> bodies;
+  // Stopped at RigidLeg::end (no hand-over): the run continues there from sys with a fresh
+  // engine, first step h_next (the controller's step from before the clip to the leg end).
+  bool leg_end = false;
+  double h_next = 0;
+};
+
+// Population A's legs (docs/dem.md "Legs and checkpoints"): a rigid run may stop at the leg
+// end `end` (> 0; <= 0: none) with sys holding the rigid poses (no quasi-static
+// deformation added); the next run starts from there with first step h0 (<= 0: the
+// engine's own first step) and writes no first trajectory frame unless initial_frame.
+struct RigidLeg {
+  double end = -1;
+  double h0 = 0;
+  bool initial_frame = true;
 };
 
 // Floppy modes of the framework of centres of `group` (indices into x) joined by the
@@ -90,11 +104,12 @@ class NetworkResume {
   std::vector<int> body_of_;
 };
 
-// Simulates from internal time t0 to `duration` or to the hand-over; updates sys
+// Simulates from internal time t0 to `duration`, to the hand-over or to leg.end; updates sys
 // (positions, bonds with spring states) in place. A population without springs
 // (A) runs as rigid networks (docs/dem.md "Rigid networks of population A").
 // hint: population A, the bodies of the last rigid description (RigidRun::bodies).
 RigidRun simulate_rigid(EncounterSystem& sys, double t0, double duration, const RunConfig& cfg, const DemSettings& s,
-                        TrajectoryWriter* traj, const std::vector<std::vector<int>>& hint = {});
+                        TrajectoryWriter* traj, const std::vector<std::vector<int>>& hint = {},
+                        const RigidLeg& leg = {});
 
 }  // namespace shearagg::dem

@@ -86,9 +86,12 @@ DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, 
   const bool networks = s.integrator == DemIntegrator::Implicit && s.rigid_networks && !cfg.springs_enabled() &&
                         sys.size() >= s.rigid_network_min_particles;
   if (s.integrator == DemIntegrator::Rigid || networks) {
-    // These run no legs (DemSettings::leg_duration), so no checkpoint of them exists.
-    if (s.resume_from)
-      fail(ErrorKind::Mismatch, "checkpoint: this encounter moves rigid clusters, which are not run in legs");
+    // Population A's rigid networks end a leg at each multiple of rigid_leg_duration reached
+    // while rigid (the development integrator Rigid of population B runs no legs).
+    const double L = networks && s.rigid_leg_duration > 0 ? s.rigid_leg_duration : 0;
+    if (s.resume_from && !(L > 0 && s.resume_from->rigid))
+      fail(ErrorKind::Mismatch, L > 0 ? "checkpoint: it is not one of rigid networks, as this encounter is"
+                                      : "checkpoint: this encounter moves rigid clusters, which are not run in legs");
     // Rigid clusters while the yield monitor allows; a flexible window (the implicit
     // integrator) where it does not, then rigid again. A window that is followed by
     // less than kMinRigid of rigid motion doubles for the next time, so that a cluster
@@ -98,10 +101,36 @@ DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, 
     // description holds again), so they start shorter.
     constexpr double kFirstWindow = 0.5, kFirstWindowA = 0.1, kMinRigid = 1.0;  // 1/gammadot
     double t = 0, window = cfg.springs_enabled() ? kFirstWindow : kFirstWindowA;
-    bool first = true;
+    double rigid_since = 0;  // start of the present rigid part (legs do not restart it)
+    double h_leg = 0;        // the first step of a rigid run that continues a leg
+    bool first = true, initial_frame = true;
     std::vector<std::vector<int>> bodies;  // population A: the last valid rigid bodies
+    if (s.resume_from) {
+      const EncounterCheckpoint& c = *s.resume_from;
+      if (c.x.size() != sys.x.size())
+        fail(ErrorKind::Mismatch, "checkpoint: it has " + std::to_string(c.x.size()) + " particles, the encounter " +
+                                      std::to_string(sys.x.size()));
+      if (!(c.t > 0 && c.t < duration))
+        fail(ErrorKind::Mismatch, "checkpoint: its time " + std::to_string(c.t) +
+                                      " is not inside the encounter (duration " + std::to_string(duration) + ")");
+      sys.x = c.x;
+      sys.bonds = c.bonds;
+      t = c.t;
+      h_leg = c.h;
+      rep = c.report;
+      window = c.rigid->window;
+      rigid_since = c.rigid->rigid_since;
+      bodies = c.rigid->bodies;
+      first = initial_frame = false;
+    }
     while (t < duration * (1 - 1e-14)) {
-      const RigidRun rr = simulate_rigid(sys, t, duration, cfg, s, traj.get(), bodies);
+      RigidLeg leg;
+      if (L > 0) leg.end = (std::floor(t / L * (1 + 1e-12)) + 1) * L;  // t may sit a rounding below a multiple
+      leg.h0 = h_leg;
+      leg.initial_frame = initial_frame;
+      const RigidRun rr = simulate_rigid(sys, t, duration, cfg, s, traj.get(), bodies, leg);
+      initial_frame = true;
+      h_leg = 0;
       if (!rr.bodies.empty()) bodies = rr.bodies;
       if (!s.quiet && rr.stopped_at >= 0)
         std::fprintf(stderr, "dem-encounter: rigid clusters handed over to the flexible integrator at t = %g: %s\n",
@@ -112,6 +141,14 @@ DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, 
         rep.append(rr.report);
       }
       first = false;
+      if (rr.leg_end) {
+        t = rr.report.simulated_time;
+        h_leg = rr.h_next;
+        initial_frame = false;  // the leg's end frame is written
+        if (s.on_leg_end) s.on_leg_end(EncounterCheckpoint{t, h_leg, -1e300, sys.x, sys.bonds, rep,
+                                                           RigidNetworkState{window, rigid_since, bodies}});
+        continue;
+      }
       if (rr.stopped_at < 0) break;
       DemSettings si = s;
       si.integrator = DemIntegrator::Implicit;
@@ -119,7 +156,7 @@ DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, 
         // Population A: flexible until the rigid description holds again (NetworkResume,
         // pairs of different clusters at twice the hand-over gap), at least `window`
         // after the hand-over (a hand-over by load would otherwise return at once).
-        if (rr.stopped_at - t < kMinRigid && t > 0) window = std::min(2 * window, duration);
+        if (rr.stopped_at - rigid_since < kMinRigid && rigid_since > 0) window = std::min(2 * window, duration);
         FlexibleState st(sys, cfg, si, traj.get(), rr.stopped_at);
         RosenbrockW integ(st, ros2_tableau());
         NetworkResume resume(2 * s.rigid_network_gap, s.rigid_network_settle, s.rigid_network_min_particles, bodies);
@@ -130,7 +167,7 @@ DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, 
           return f.t >= t_min && rigid;
         }));
         rep.rigid_flexible_time += st.t - rr.stopped_at;
-        t = st.t;
+        t = rigid_since = st.t;
         continue;
       }
       if (rr.stopped_at - t < kMinRigid && t > 0) window = std::min(2 * window, duration);
@@ -139,7 +176,7 @@ DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, 
       RosenbrockW integ(st, ros2_tableau());
       rep.append(run_flexible(st, integ, t_end));
       rep.rigid_flexible_time += t_end - rr.stopped_at;
-      t = t_end;
+      t = rigid_since = t_end;
     }
   } else {
     // Legs ending at the multiples of leg_duration (DemSettings::leg_duration): each a
@@ -184,7 +221,7 @@ DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, 
       t = st.t;
       last_yield = st.last_yield_time();
       if (!(t < duration * (1 - 1e-14))) break;
-      if (s.on_leg_end) s.on_leg_end(EncounterCheckpoint{t, h, last_yield, sys.x, sys.bonds, rep});
+      if (s.on_leg_end) s.on_leg_end(EncounterCheckpoint{t, h, last_yield, sys.x, sys.bonds, rep, std::nullopt});
     }
   }
   if (traj) traj->close();

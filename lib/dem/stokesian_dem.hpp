@@ -15,6 +15,7 @@
 #pragma once
 #include <array>
 #include <functional>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -97,15 +98,19 @@ struct DemSettings {
   int trajectory_stride = 100;    // steps between frames
   std::string failure_dump_path;  // JSON dump of the last state on numerical failure
   // Legs (docs/dem.md "Legs and checkpoints"): every population-B encounter (the flexible
-  // integrators alone; population A's, below rigid_network_min_particles or in rigid
-  // networks, run in one piece) runs in legs that end at the multiples of leg_duration
-  // (1/gammadot), each from the state the last one ended in: positions, the contact graph
-  // with its spring states, the time, the step size the integrator proposed and the time
-  // of the last spring yield, with the hydrodynamics made afresh. That state is all there
-  // is between two legs, so an encounter stopped after a leg and resumed from it
-  // (resume_from) ends bit for bit as the uninterrupted one. A method constant, not a
-  // configuration value; 0: one leg.
+  // integrators) runs in legs that end at the multiples of leg_duration (1/gammadot), each
+  // from the state the last one ended in: positions, the contact graph with its spring
+  // states, the time, the step size the integrator proposed and the time of the last
+  // spring yield, with the hydrodynamics made afresh. Population A's rigid networks end a
+  // leg at the multiples of rigid_leg_duration reached while rigid (their flexible windows
+  // are not cut), the state including the hand-over loop's (RigidNetworkState); their
+  // legs are longer because each restart inverts the bodies' far fields again (~0.3 s at
+  // 189 particles; docs/dem.md "Legs and checkpoints"). A's flexible encounters below
+  // rigid_network_min_particles run in one piece. That state is all there is between two
+  // legs, so an encounter stopped after a leg and resumed from it (resume_from) ends bit
+  // for bit as the uninterrupted one. Method constants, not configuration values; 0: one leg.
   double leg_duration = 10.0;
+  double rigid_leg_duration = 20.0;
   // Called after every leg but the last with the state the next leg starts from (the
   // caller writes it: dem-encounter --checkpoint).
   std::function<void(const EncounterCheckpoint&)> on_leg_end;
@@ -154,6 +159,12 @@ struct DemReport {
 };
 
 // The state between two legs of an encounter (DemSettings::leg_duration), internal units.
+// Population A's rigid networks also need the hand-over loop's state (simulate()).
+struct RigidNetworkState {
+  double window = 0;       // the next flexible window's minimum length (1/gammadot)
+  double rigid_since = 0;  // start of the rigid part the leg ended in (1/gammadot)
+  std::vector<std::vector<int>> bodies;  // the last valid rigid bodies (RigidRun::bodies)
+};
 struct EncounterCheckpoint {
   double t = 0;                   // simulated time at the end of the leg (1/gammadot)
   double h = 0;                   // the step size the integrator proposed next
@@ -161,6 +172,7 @@ struct EncounterCheckpoint {
   std::vector<Vec3> x;            // particle centres (units of a)
   std::vector<Bond> bonds;        // the contact graph, global indices, with spring states
   DemReport report;               // the counts of the legs so far
+  std::optional<RigidNetworkState> rigid;  // population A's rigid networks only
 };
 
 // Hydrodynamic parameters of the DEM (internal units) from the run configuration.

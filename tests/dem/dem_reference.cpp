@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr,
                  "usage: dem_reference golden|yardstick OUTDIR [filter] | compare DIR [integrator] [tol] "
-                 "[far_field_refresh] [filter] [exact|reused] [yield_tol_factor] [run_in_tol_factor] [FLAGS: follow,lag,nolag,pcg,nopcg,verbose,gap=X,legs=T]\n");
+                 "[far_field_refresh] [filter] [exact|reused] [yield_tol_factor] [run_in_tol_factor] [FLAGS: follow,lag,nolag,pcg,nopcg,verbose,gap=X,legs=T,rlegs=T]\n");
     return 2;
   }
   const std::string mode = argv[1], dir = argv[2];

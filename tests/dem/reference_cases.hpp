@@ -203,6 +203,7 @@ inline void apply_dev_flags(const std::string& flags, dem::DemSettings& s) {
     else if (f.rfind("settle=", 0) == 0) s.rigid_network_settle = std::stod(f.substr(7));
     else if (f.rfind("minp=", 0) == 0) s.rigid_network_min_particles = std::stoi(f.substr(5));
     else if (f.rfind("legs=", 0) == 0) s.leg_duration = std::stod(f.substr(5));
+    else if (f.rfind("rlegs=", 0) == 0) s.rigid_leg_duration = std::stod(f.substr(6));
     else if (!f.empty() && f != "-") throw std::runtime_error("unknown development flag '" + f + "'");
     pos = end + 1;
   }

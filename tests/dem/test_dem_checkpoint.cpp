@@ -46,7 +46,7 @@ Recorded run_recording_legs(const ReferenceCase& c, const RunConfig& cfg) {
   Recorded r;
   dem::DemSettings s = dem::DemSettings::from_config(cfg);
   s.on_leg_end = [&](const dem::EncounterCheckpoint& ck) { r.legs.push_back(ck); };
-  r.sys = make_system(c.xi, c.xj, true);
+  r.sys = make_system(c.xi, c.xj, cfg.springs_enabled());
   r.report = dem::simulate(r.sys, c.duration, cfg, s);
   return r;
 }
@@ -166,6 +166,76 @@ TEST(DemCheckpoint, PopulationAEncountersRunInOneLeg) {
   EXPECT_EQ(a.x, b.x);
 }
 
+TEST(DemCheckpoint, ARigidNetworkEncounterResumedAfterAHandOverEndsBitForBit) {
+  // Population A's rigid networks end a leg at every multiple of rigid_leg_duration reached
+  // while rigid; the checkpoint then holds the hand-over loop's state too (the next
+  // window, the start of the rigid part, the last bodies). The A51 aggregate meeting a
+  // monomer at y0 = 0.1 R_ij (tests/data/dem/yardstick-long): the rigid description hands
+  // over to the flexible integrator for the run-ins of the capture at t = 44.9 and 49.4.
+  // Its first 62/gammadot (the full case is 140; 430 s under the sanitizers), the state at
+  // the leg's end at 60 through a file, resumed. (The stop itself, an exception out of
+  // simulate, is the population-B test's.)
+  StoredResult stored = read_stored(std::string(SHEARAGG_TEST_DATA) + "/dem/yardstick-long/hit-A51-monomer-A.json");
+  ReferenceCase c = stored.input;
+  c.duration = 62.0;
+  const RunConfig cfg = dem_config("A");
+  const Recorded rec = run_recording_legs(c, cfg);
+  ASSERT_TRUE(rec.report.rigid_used);
+  ASSERT_EQ(rec.report.rigid_handovers, 2) << "the case must hand over for the loop's state to matter";
+  ASSERT_EQ(rec.legs.size(), 3u) << "legs end at 20, 40, 60";
+  for (const auto& leg : rec.legs) {
+    ASSERT_TRUE(leg.rigid.has_value());
+    EXPECT_EQ(leg.t, std::round(leg.t / 20.0) * 20.0) << "legs end at multiples of rigid_leg_duration";
+  }
+  const dem::EncounterCheckpoint& last = rec.legs[2];
+  EXPECT_EQ(last.report.rigid_handovers, 2);
+  EXPECT_GT(last.rigid->rigid_since, 49.0) << "the rigid part after the second hand-over";
+
+  const std::string dir = scratch("checkpoint-rigid");
+  const std::string path = dir + "/ck.json";
+  Event ev;
+  ev.event_index = 5;
+  ev.digest = "d";
+  const dem::DemSettings s = dem::DemSettings::from_config(cfg);
+  const nlohmann::json id = dem::checkpoint_identity(ev, cfg, s, c.duration);
+  dem::write_checkpoint(path, last, id, cfg.units());
+  const auto ck = dem::read_checkpoint(path, id, false);
+  ASSERT_TRUE(ck.has_value());
+  ASSERT_TRUE(ck->rigid.has_value());
+  EXPECT_EQ(ck->x, last.x);
+  EXPECT_EQ(ck->h, last.h);
+  EXPECT_EQ(ck->rigid->window, last.rigid->window);
+  EXPECT_EQ(ck->rigid->rigid_since, last.rigid->rigid_since);
+  EXPECT_EQ(ck->rigid->bodies, last.rigid->bodies);
+  EXPECT_EQ(ck->report.rigid_flexible_time, last.report.rigid_flexible_time);
+
+  dem::DemSettings sr = dem::DemSettings::from_config(cfg);
+  sr.resume_from = &*ck;
+  auto res = make_system(c.xi, c.xj, false);
+  const dem::DemReport rs = dem::simulate(res, c.duration, cfg, sr);
+  EXPECT_EQ(res.x, rec.sys.x) << "final positions differ from the uninterrupted run";
+  expect_same_bonds(res.bonds, rec.sys.bonds);
+  auto counts = [](const dem::DemReport& r) {
+    auto j = r.to_json();
+    j.erase("wall_seconds");
+    return j.dump();
+  };
+  EXPECT_EQ(counts(rs), counts(rec.report)) << "every count of the report";
+
+  // A checkpoint without the rigid part (a flexible one) is another encounter's.
+  dem::EncounterCheckpoint flex = *ck;
+  flex.rigid.reset();
+  sr.resume_from = &flex;
+  auto again = make_system(c.xi, c.xj, false);
+  try {
+    dem::simulate(again, c.duration, cfg, sr);
+    ADD_FAILURE() << "a flexible checkpoint was accepted for a rigid-network encounter";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Mismatch) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
 TEST(DemCheckpoint, ACheckpointOfAnotherEncounterOrAMalformedOneIsRefused) {
   CheckpointCase k("checkpoint-bad", 7);
   const RunConfig& cfg = k.cfg;
@@ -220,6 +290,67 @@ TEST(DemCheckpoint, ACheckpointOfAnotherEncounterOrAMalformedOneIsRefused) {
   fs::remove_all(dir);
 }
 
+TEST(DemCheckpoint, ARigidNetworkPartIsReadStrictly) {
+  // Population A's rigid part (RigidNetworkState and the report's rigid counts): read back
+  // exactly; a particle in two bodies, an index outside the checkpoint, an unknown field
+  // and a window that is not positive are refused, naming the field.
+  const RunConfig cfg = dem_config("A");
+  const dem::DemSettings s = dem::DemSettings::from_config(cfg);
+  const std::string dir = scratch("checkpoint-rigid-strict"), path = dir + "/ck.json";
+  Event ev;
+  ev.event_index = 2;
+  ev.digest = "d";
+  const auto id = dem::checkpoint_identity(ev, cfg, s, 100.0);
+  dem::EncounterCheckpoint ck;
+  ck.t = 20;
+  ck.h = 0.037;
+  ck.x = {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(1, std::sqrt(3.0), 0)};
+  ck.bonds = {dem::new_bond(ck.x, 0, 1, false), dem::new_bond(ck.x, 0, 2, false), dem::new_bond(ck.x, 1, 2, false)};
+  ck.report.rigid_used = true;
+  ck.report.rigid_handovers = 2;
+  ck.report.rigid_flexible_time = 3.25;
+  ck.report.rigid_handover_reason = "particles 1 and 2 of different clusters within 0.1 a";
+  ck.rigid = dem::RigidNetworkState{0.2, 12.5, {{0, 1}, {2}}};
+  dem::write_checkpoint(path, ck, id, cfg.units());
+  const auto back = dem::read_checkpoint(path, id, false);
+  ASSERT_TRUE(back && back->rigid);
+  EXPECT_EQ(back->rigid->bodies, ck.rigid->bodies);
+  EXPECT_EQ(back->rigid->window, 0.2);
+  EXPECT_EQ(back->rigid->rigid_since, 12.5);
+  EXPECT_EQ(back->report.rigid_handover_reason, ck.report.rigid_handover_reason);
+  EXPECT_EQ(back->report.rigid_flexible_time, 3.25);
+  EXPECT_TRUE(back->report.rigid_used);
+  std::string text;
+  {
+    std::ifstream in(path);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::vector<std::pair<std::string, std::string>> edits = {
+      {"\"bodies\":[[0,1],[1]]", "rigid.bodies[1]: particle 1 is in two bodies"},
+      {"\"bodies\":[[0,1],[3]]", "rigid.bodies[1]: not particle indices of the checkpoint"},
+      {"\"bodies\":[[0,1],[2]],\"x\":1", "rigid.x: unknown field"},
+      {"\"bodies\":[[0,1],[]]", "rigid.bodies[1]: not a non-empty array"},
+  };
+  const std::string orig = "\"bodies\":[[0,1],[2]]";
+  const auto pos = text.find(orig);
+  ASSERT_NE(pos, std::string::npos) << text;
+  for (const auto& [insert, message] : edits) {
+    std::ofstream(path) << text.substr(0, pos) << insert << text.substr(pos + orig.size());
+    try {
+      dem::read_checkpoint(path, id, false);
+      ADD_FAILURE() << "accepted with " << insert;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::Input) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path + ": " + message), std::string::npos) << e.what();
+    }
+  }
+  const auto wpos = text.find("\"window\":0.2");
+  ASSERT_NE(wpos, std::string::npos);
+  std::ofstream(path) << text.substr(0, wpos) << "\"window\":0" << text.substr(wpos + 12);
+  EXPECT_THROW(dem::read_checkpoint(path, id, false), Error);
+  fs::remove_all(dir);
+}
+
 // As every reader of the project's files (docs/formats.md): a field this build does not
 // write, at any level, and a duplicate key are refused, naming the file and the field; a
 // key in the identity that this build does not define is another build's encounter (a
@@ -246,6 +377,9 @@ TEST(DemCheckpoint, UnknownFieldsAndDuplicateKeysAreRefused) {
       {"\"a_m\":", "\"b_m\":1,\"a_m\":", path + ": units.b_m: unknown field", ErrorKind::Input},
       {"\"t\":", "\"t\":1.0,\"t\":", "duplicate key", ErrorKind::Input},
       {"\"identity\":{", "\"identity\":{\"zz\":1,", path + ": identity.zz is 1", ErrorKind::Mismatch},
+      // population A's rigid part on a population-B checkpoint
+      {"{\"bonds\":", "{\"rigid\":{},\"bonds\":", path + ": rigid: rigid networks are population A's",
+       ErrorKind::Input},
   };
   for (const Edit& e : edits) {
     const auto pos = text.find(e.find);

@@ -42,6 +42,8 @@ shearagg_workflow_test(workflow_e2e_dem e2e-dem 3600 1)
 shearagg_workflow_test(workflow_resume resume 300 1)
 shearagg_workflow_test(workflow_variants variants 400 1)
 shearagg_workflow_test(workflow_chain_end chain-end 400 1)
+# chain_state.py on a chain made by hand: the checkpoint of a segment stopped in its first event
+shearagg_workflow_test(workflow_chain_state chain-state 120 0)
 # A run committed to a scratch git repository and continued from a fresh clone (test_workflow.py
 # clone; the mechanism of results/reference, docs/workflow.md "Committed runs").
 shearagg_workflow_test(workflow_clone clone 300 1)

@@ -1134,6 +1134,79 @@ def first_end(hist, rule_g, min_events, bounds):
     return next((b for b in bounds if b >= min_events and t[b] >= rule_g), bounds[-1])
 
 
+def t_chain_state(c):
+    """workflow/scripts/chain_state.py on a chain made by hand (no tools run): a segment stopped
+    in its first event has no intermediate snapshot, and its checkpoint is dem-encounter's
+    checkpoint of that event, ck<start>.json, with segment.json and attempts.json; later in
+    the segment the checkpoint is the last intermediate snapshot with the ck of its event
+    (an older ck no longer). `stage` commits exactly the verified files and the checkpoint,
+    and takes a checkpoint file out of the index when the checkpoint moves on."""
+    d = c.fresh("chain_state")
+    rel = os.path.join("runs", "X", "r0")
+    rd = os.path.join(d, rel)
+    for sub in ("snapshots", "progress", os.path.join("work", "e0000020")):
+        os.makedirs(os.path.join(rd, sub))
+
+    def write(path, data):
+        with open(os.path.join(rd, path), "wb") as f:
+            f.write(data)
+        return os.path.join(rd, path)
+
+    def sha(path):
+        return hashlib.sha256(open(path, "rb").read()).hexdigest()
+
+    cfg_p = write("config.json", b'{"seed": 1}\n')
+    s0 = write(os.path.join("snapshots", "e0000000.h5"), b"snapshot 0")
+    s10 = write(os.path.join("snapshots", "e0000010.h5"), b"snapshot 10")
+    rec = write(os.path.join("progress", "e0000010.json"), json.dumps({
+        "format": "shearagg-segment-record", "format_version": 4, "start": 0, "end": 10,
+        "inputs": {"config_sha256": sha(cfg_p), "start_snapshot_sha256": sha(s0)},
+        "snapshot_sha256": sha(s10)}).encode())
+    w = os.path.join("work", "e0000020")
+    seg = write(os.path.join(w, "segment.json"), json.dumps({
+        "start": 10, "end": 20, "config_sha256": sha(cfg_p), "start_snapshot_sha256": sha(s10)}).encode())
+    att = write(os.path.join(w, "attempts.json"), b'[{"status": "terminated"}]')
+    tool = [PY, os.path.join(c.src, "workflow", "scripts", "chain_state.py")]
+
+    def run(cmd):
+        p = subprocess.run(tool + [cmd, "runs"], cwd=d, capture_output=True, text=True)
+        check(p.returncode == 0, f"chain_state.py {cmd}: {p.stdout}{p.stderr}")
+        return p.stdout
+
+    def listed():
+        return {os.path.join(d, f) for f in run("files").split()}
+
+    chain = {cfg_p, s0, s10, rec}
+    # 1) Stopped before dem-encounter wrote a checkpoint: nothing in work/ is worth keeping.
+    check(listed() == chain, f"files without a checkpoint: {sorted(listed())}")
+    check("checkpoint" not in run("show"), "show names a checkpoint that is not there")
+    # 2) Stopped in the segment's first event (event 10) after its encounter's checkpoint.
+    ck10 = write(os.path.join(w, "ck0000010.json"), b'{"t": 4.5}')
+    write(os.path.join(w, "enc0000010.h5.tmp"), b"partial")  # a temporary: never listed
+    check(listed() == chain | {seg, att, ck10}, f"files of a first-event checkpoint: {sorted(listed())}")
+    out = run("show")
+    check("segment 10 -> 20 has a checkpoint in work/ at event 10 (its first event's encounter checkpointed)" in out,
+          f"show: {out}")
+    git(d, "init", "-q")
+    run("stage")
+    staged = {os.path.join(d, f) for f in git(d, "diff", "--cached", "--name-only").split()}
+    check(staged == chain | {seg, att, ck10}, f"staged: {sorted(staged)}")
+    git(d, "commit", "-q", "-m", "first-event checkpoint")
+    # 3) Later: events 10-12 done (intermediate snapshot 13) and event 13's encounter
+    #    checkpointed; ck0000010 is from an older attempt and no longer the checkpoint.
+    s13 = write(os.path.join(w, "e0000013.h5"), b"snapshot 13")
+    ev = write(os.path.join(w, "events.json"), b"[]")
+    ck13 = write(os.path.join(w, "ck0000013.json"), b'{"t": 12.5}')
+    check(listed() == chain | {seg, att, ev, ck13, s13}, f"files of a later checkpoint: {sorted(listed())}")
+    check("at event 13 (events 10-12 done)" in run("show"), "show does not name events 10-12 as done")
+    run("stage")
+    status = git(d, "diff", "--cached", "--name-status", "--no-renames")
+    check({ln.split("\t")[1] for ln in status.splitlines() if ln.startswith("D\t")} == {os.path.relpath(ck10, d)}
+          and {os.path.join(d, f) for f in git(d, "ls-files").split()} == chain | {seg, att, ev, ck13, s13},
+          f"staged after the checkpoint moved on:\n{status}")
+    print("  a first-event checkpoint (ck<start>.json) is listed, shown and staged; a later one replaces it")
+
+
 def t_chain_end(c):
     """tiny_chain_end.yaml: each chain ends at the first segment boundary at or after
     end_min_events where its gammadot t has reached end_gammadot_t. Against the same run
@@ -1275,7 +1348,7 @@ def t_slurm(c):
 
 TESTS = {"dryrun": t_dryrun, "lint": t_lint, "schema": t_schema, "e2e": t_e2e, "e2e-dem": t_e2e_dem,
          "resume": t_resume, "slurm": t_slurm, "variants": t_variants, "clone": t_clone,
-         "chain-end": t_chain_end}
+         "chain-end": t_chain_end, "chain-state": t_chain_state}
 
 
 def main():

@@ -61,8 +61,11 @@ def title(ax, a, text):
 # realizations that ended at different events (docs/workflow.md "Chain ends"): their points
 # are on a grid of gammadot t, not every plot_every events (wfdata.ensemble_curve)
 ALIGNED = r", aligned by $\dot\gamma t$"
-def size_curves(a, column, ylabel, ttl, scale=1.0, ylog=False):
+def size_curves(a, column, ylabel, ttl, scale=1.0, ylog=False, spacing_note=False):
     hists = D.load_histories(a.histories)
+    if spacing_note:  # how the points are spaced: by events, or on a gammadot t grid (aligned)
+        ttl += (r", points on a $\dot\gamma t$ grid" if any(D.aligned_by_time(h) for h in hists.values())
+                else ", a point every %d events" % a.plot_every)
     fig, ax = plt.subplots(figsize=(5.5, 3.8))
     for pop in sorted(hists):
         _, t, _, y, ys = D.ensemble_curve(hists[pop], column, a.plot_every, scale)
@@ -78,8 +81,8 @@ def size_curves(a, column, ylabel, ttl, scale=1.0, ylog=False):
 
 
 def fig1(a):
-    size_curves(a, "mean_size", r"mean size $\langle P\rangle$ (primary particles)",
-                "Mean aggregate size, a point every %d events" % a.plot_every)
+    size_curves(a, "mean_size", r"mean size $\langle P\rangle$ (primary particles)", "Mean aggregate size",
+                spacing_note=True)
 
 
 def fig2(a):
