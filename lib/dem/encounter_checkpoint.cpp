@@ -130,6 +130,7 @@ RigidNetworkState rigid_from(const nlohmann::json& j, size_t n, const std::strin
   g.window = num(j, "window", path, w);
   g.rigid_since = num(j, "rigid_since", path, w);
   if (!(g.window > 0)) bad(path, w + "window", "not positive");
+  if (!(g.rigid_since >= 0)) bad(path, w + "rigid_since", "negative");
   const auto& bs = at(j, "bodies", path, w);
   if (!bs.is_array()) bad(path, w + "bodies", "not an array");
   std::vector<bool> seen(n, false);
@@ -268,6 +269,10 @@ std::optional<EncounterCheckpoint> read_checkpoint(const std::string& path, cons
   if (d.contains("rigid")) {
     if (springs) bad(path, "rigid", "rigid networks are population A's (bonds without springs)");
     c.rigid = rigid_from(d.at("rigid"), c.x.size(), path, c.report);
+    if (!(c.rigid->rigid_since <= c.t)) bad(path, "rigid.rigid_since", "later than t");
+    if (c.report.rigid_handovers < 0 || c.report.rigid_body_builds < 0 || c.report.rigid_reshapes < 0 ||
+        !(c.report.rigid_flexible_time >= 0))
+      bad(path, "rigid.report", "a negative count");
   }
   return c;
 }

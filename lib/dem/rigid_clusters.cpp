@@ -268,7 +268,7 @@ class RigidEngine {
       fail(ErrorKind::Numerical, "numerical failure at t = " + std::to_string(t_) + "/gammadot, step " +
                                      std::to_string(rep_.steps) + " (rigid description): " + e.what() + where);
     }
-    if (handover_.empty() && stop < duration && !(t_ < stop * (1 - 1e-14))) {
+    if (handover_.empty() && stop < duration * (1 - 1e-14) && !(t_ < stop * (1 - 1e-14))) {
       // A leg's end: the rigid poses as they are (the next leg continues the rigid
       // description from them), the bonds in the lab frame.
       const auto x = positions();

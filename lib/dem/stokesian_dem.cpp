@@ -75,6 +75,21 @@ double encounter_duration(const Event& ev, double n_rot) {
   return std::max(0.0, std::abs(ev.offset.z()) - (ev.radius_i + ev.radius_j)) / y0 + 4.0 * M_PI * n_rot;
 }
 
+namespace {
+// The positions and bonds of a checkpoint (EncounterCheckpoint) into sys, after checking
+// that it fits the encounter (Error(Mismatch) otherwise).
+void restore(EncounterSystem& sys, const EncounterCheckpoint& c, double duration) {
+  if (c.x.size() != sys.x.size())
+    fail(ErrorKind::Mismatch, "checkpoint: it has " + std::to_string(c.x.size()) + " particles, the encounter " +
+                                  std::to_string(sys.x.size()));
+  if (!(c.t > 0 && c.t < duration))
+    fail(ErrorKind::Mismatch, "checkpoint: its time " + std::to_string(c.t) +
+                                  " is not inside the encounter (duration " + std::to_string(duration) + ")");
+  sys.x = c.x;
+  sys.bonds = c.bonds;
+}
+}  // namespace
+
 DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, const DemSettings& s) {
   const auto wall0 = Clock::now();
   std::unique_ptr<TrajectoryWriter> traj;
@@ -107,21 +122,14 @@ DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, 
     std::vector<std::vector<int>> bodies;  // population A: the last valid rigid bodies
     if (s.resume_from) {
       const EncounterCheckpoint& c = *s.resume_from;
-      if (c.x.size() != sys.x.size())
-        fail(ErrorKind::Mismatch, "checkpoint: it has " + std::to_string(c.x.size()) + " particles, the encounter " +
-                                      std::to_string(sys.x.size()));
-      if (!(c.t > 0 && c.t < duration))
-        fail(ErrorKind::Mismatch, "checkpoint: its time " + std::to_string(c.t) +
-                                      " is not inside the encounter (duration " + std::to_string(duration) + ")");
-      sys.x = c.x;
-      sys.bonds = c.bonds;
+      restore(sys, c, duration);
       t = c.t;
       h_leg = c.h;
       rep = c.report;
       window = c.rigid->window;
       rigid_since = c.rigid->rigid_since;
       bodies = c.rigid->bodies;
-      first = initial_frame = false;
+      first = false;  // a resumed run's trajectory starts with the checkpoint's state, as population B's
     }
     while (t < duration * (1 - 1e-14)) {
       RigidLeg leg;
@@ -188,14 +196,8 @@ DemReport simulate(EncounterSystem& sys, double duration, const RunConfig& cfg, 
     bool first = true;
     if (s.resume_from) {
       const EncounterCheckpoint& c = *s.resume_from;
-      if (c.x.size() != sys.x.size())
-        fail(ErrorKind::Mismatch, "checkpoint: it has " + std::to_string(c.x.size()) + " particles, the encounter " +
-                                      std::to_string(sys.x.size()));
-      if (!(c.t > 0 && c.t < duration))
-        fail(ErrorKind::Mismatch, "checkpoint: its time " + std::to_string(c.t) +
-                                      " is not inside the encounter (duration " + std::to_string(duration) + ")");
-      sys.x = c.x;
-      sys.bonds = c.bonds;
+      if (c.rigid) fail(ErrorKind::Mismatch, "checkpoint: it is one of rigid networks, this encounter's is not");
+      restore(sys, c, duration);
       t = c.t;
       h = c.h;
       last_yield = c.last_yield_t;

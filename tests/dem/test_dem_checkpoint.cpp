@@ -292,8 +292,9 @@ TEST(DemCheckpoint, ACheckpointOfAnotherEncounterOrAMalformedOneIsRefused) {
 
 TEST(DemCheckpoint, ARigidNetworkPartIsReadStrictly) {
   // Population A's rigid part (RigidNetworkState and the report's rigid counts): read back
-  // exactly; a particle in two bodies, an index outside the checkpoint, an unknown field
-  // and a window that is not positive are refused, naming the field.
+  // exactly; a particle in two bodies, an index outside the checkpoint, an unknown field,
+  // a window that is not positive and a rigid part begun after t are refused, naming the
+  // field.
   const RunConfig cfg = dem_config("A");
   const dem::DemSettings s = dem::DemSettings::from_config(cfg);
   const std::string dir = scratch("checkpoint-rigid-strict"), path = dir + "/ck.json";
@@ -348,6 +349,15 @@ TEST(DemCheckpoint, ARigidNetworkPartIsReadStrictly) {
   ASSERT_NE(wpos, std::string::npos);
   std::ofstream(path) << text.substr(0, wpos) << "\"window\":0" << text.substr(wpos + 12);
   EXPECT_THROW(dem::read_checkpoint(path, id, false), Error);
+  const auto spos = text.find("\"rigid_since\":12.5");
+  ASSERT_NE(spos, std::string::npos);
+  std::ofstream(path) << text.substr(0, spos) << "\"rigid_since\":25.0" << text.substr(spos + 18);
+  try {
+    dem::read_checkpoint(path, id, false);
+    ADD_FAILURE() << "a rigid part that began after the checkpoint's time was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": rigid.rigid_since: later than t"), std::string::npos) << e.what();
+  }
   fs::remove_all(dir);
 }
 
