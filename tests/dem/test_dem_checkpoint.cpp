@@ -164,6 +164,21 @@ TEST(DemCheckpoint, PopulationAEncountersRunInOneLeg) {
   auto b = make_system(c.xi, c.xj, false);
   dem::simulate(b, c.duration, cfg, one);
   EXPECT_EQ(a.x, b.x);
+  // A checkpoint of rigid networks is another encounter's for these.
+  dem::EncounterCheckpoint ck;
+  ck.t = 1.0;
+  ck.h = 1e-3;
+  ck.x = make_system(c.xi, c.xj, false).x;
+  ck.rigid = dem::RigidNetworkState{0.1, 0.0, {}};
+  dem::DemSettings sr = dem::DemSettings::from_config(cfg);
+  sr.resume_from = &ck;
+  auto r = make_system(c.xi, c.xj, false);
+  try {
+    dem::simulate(r, c.duration, cfg, sr);
+    ADD_FAILURE() << "a rigid-network checkpoint was accepted for a flexible encounter";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Mismatch) << e.what();
+  }
 }
 
 TEST(DemCheckpoint, ARigidNetworkEncounterResumedAfterAHandOverEndsBitForBit) {
