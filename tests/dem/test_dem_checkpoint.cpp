@@ -51,6 +51,20 @@ Recorded run_recording_legs(const ReferenceCase& c, const RunConfig& cfg) {
   return r;
 }
 
+// simulate() resumed from `ck` must refuse it as another encounter's (Error(Mismatch)).
+void expect_refused_as_mismatch(const ReferenceCase& c, const RunConfig& cfg, const dem::EncounterCheckpoint& ck,
+                                const char* what) {
+  dem::DemSettings sr = dem::DemSettings::from_config(cfg);
+  sr.resume_from = &ck;
+  auto sys = make_system(c.xi, c.xj, cfg.springs_enabled());
+  try {
+    dem::simulate(sys, c.duration, cfg, sr);
+    ADD_FAILURE() << what << " was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Mismatch) << e.what();
+  }
+}
+
 std::string scratch(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("shearagg-" + name + "-" + std::to_string(::getpid()));
   fs::create_directories(d);
@@ -170,15 +184,7 @@ TEST(DemCheckpoint, PopulationAEncountersRunInOneLeg) {
   ck.h = 1e-3;
   ck.x = make_system(c.xi, c.xj, false).x;
   ck.rigid = dem::RigidNetworkState{0.1, 0.0, {}};
-  dem::DemSettings sr = dem::DemSettings::from_config(cfg);
-  sr.resume_from = &ck;
-  auto r = make_system(c.xi, c.xj, false);
-  try {
-    dem::simulate(r, c.duration, cfg, sr);
-    ADD_FAILURE() << "a rigid-network checkpoint was accepted for a flexible encounter";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::Mismatch) << e.what();
-  }
+  expect_refused_as_mismatch(c, cfg, ck, "a rigid-network checkpoint for a flexible encounter");
 }
 
 TEST(DemCheckpoint, ARigidNetworkEncounterResumedAfterAHandOverEndsBitForBit) {
@@ -240,14 +246,7 @@ TEST(DemCheckpoint, ARigidNetworkEncounterResumedAfterAHandOverEndsBitForBit) {
   // A checkpoint without the rigid part (a flexible one) is another encounter's.
   dem::EncounterCheckpoint flex = *ck;
   flex.rigid.reset();
-  sr.resume_from = &flex;
-  auto again = make_system(c.xi, c.xj, false);
-  try {
-    dem::simulate(again, c.duration, cfg, sr);
-    ADD_FAILURE() << "a flexible checkpoint was accepted for a rigid-network encounter";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::Mismatch) << e.what();
-  }
+  expect_refused_as_mismatch(c, cfg, flex, "a flexible checkpoint for a rigid-network encounter");
   fs::remove_all(dir);
 }
 
